@@ -16,6 +16,23 @@ using isa::Instr;
 using isa::Opcode;
 using isa::OperandKind;
 
+namespace {
+// Whether a waiting batch may stay pending across this instruction (see keeps_batch_). BANY and
+// BNONE read only the active count, which a batch never changes (enable instructions are not in
+// batches); a phase marker does not keep it, so that each phase's host time holds its own work.
+bool keeps_batch(const Instr& in) {
+  if (PeArrayCore::lane_local(in)) return true;
+  switch (isa::op_info(in.op).format) {
+    case Format::S_BIN: case Format::S_UN: case Format::S_CMP: case Format::S_SEL: case Format::S_CVT:
+    case Format::S_ID: case Format::S_LD: case Format::S_ST: case Format::BR: case Format::BRC:
+    case Format::S_RD: case Format::S_PRINTV:
+      return true;
+    case Format::NONE: return in.op != Opcode::HALT;
+    case Format::STRING: return in.op == Opcode::PRINT;
+    default: return false;
+  }
+}
+}  // namespace
 
 AcuCore::AcuCore(const MachineModel& m, const isa::Program& prog, DpuUnits& units, Fidelity fidelity,
                  RunStats& stats, std::ostream& console, TraceWriter* trace, UnitSchedule* schedule)
@@ -38,6 +55,7 @@ AcuCore::AcuCore(const MachineModel& m, const isa::Program& prog, DpuUnits& unit
   area_.resize(n);
   cls_.resize(n);
   plural_.resize(n);
+  keeps_batch_.resize(n);
   for (size_t pc = 0; pc < n; ++pc) {
     const Instr& in = prog.code[pc];
     for (const isa::RegisterUse& r : isa::registers_of(in)) {
@@ -59,6 +77,7 @@ AcuCore::AcuCore(const MachineModel& m, const isa::Program& prog, DpuUnits& unit
     area_[pc] = uint8_t(area_of(in.op));
     cls_[pc] = uint8_t(info.cost);
     plural_[pc] = fmt.unit == isa::Unit::Pe;
+    keeps_batch_[pc] = keeps_batch(in);
   }
   pc_ = prog.entry;
   counts_.emplace_back(n, 0);
@@ -68,6 +87,30 @@ AcuCore::AcuCore(const MachineModel& m, const isa::Program& prog, DpuUnits& unit
     stats_.timing_trace.set_program(prog);
     timing_trace_ = &stats_.timing_trace;
   }
+}
+
+void AcuCore::flush_pending() {
+  if (pending_.empty()) return;
+  units_.plural_batch(pending_.data(), pending_.size());
+  pending_.clear();
+}
+
+// A lane-local plural instruction joins the batch, decoded with the singular values it reads
+// now; one that could fault on some PE first runs the batch and checks the PE state (throwing the
+// fault an unfused run would) before it joins.
+void AcuCore::issue_plural(const Instr& in) {
+  if (!fuse_ || !PeArrayCore::lane_local(in)) {
+    flush_pending();
+    units_.plural(in, sregs_.data());
+    return;
+  }
+  PeArrayCore& pe = units_.pe_state();
+  if (pe.needs_check(in, sregs_.data())) {
+    flush_pending();
+    if (!pe.check(in, sregs_.data())) return;  // nothing enabled: nothing to do
+  }
+  pending_.push_back(pe.decode(in, sregs_.data()));
+  if (pending_.size() >= kMaxBatch) flush_pending();
 }
 
 // The schedule's say on one executed instruction, and the stream kept for re-timing.
@@ -84,12 +127,18 @@ void AcuCore::fault(const std::string& msg) const {
 
 AcuStep AcuCore::step() {
   if (halted_) return {0, true};
+  // A fault leaves the PE state as the instructions before it made it, fused or not.
   try {
     return execute(prog_.code[pc_]);
   } catch (const PeFault& f) {
+    flush_pending();
     fault(f.what());
   } catch (const MachineFault& f) {
+    flush_pending();
     fault(f.what());
+  } catch (...) {
+    flush_pending();
+    throw;
   }
 }
 
@@ -248,6 +297,7 @@ void AcuCore::singular(const Instr& in) {
 
 AcuStep AcuCore::execute(const Instr& in) {
   const uint32_t pc = pc_;
+  if (!keeps_batch_[pc]) flush_pending();
   uint32_t next = pc + 1;
   const bool plural = plural_[pc];
   uint32_t active_before = plural ? units_.active_count() : 0;
@@ -335,7 +385,7 @@ AcuStep AcuCore::execute(const Instr& in) {
         case Opcode::PLD: case Opcode::PST: case Opcode::PLDX: case Opcode::PSTX: {
           // The memory units' time depends on how many PEs of the busiest path request.
           uint32_t requesting = fidelity_ == Fidelity::Functional ? 0 : units_.pe_state().max_active_per_path();
-          units_.plural(in, sregs_.data());
+          issue_plural(in);
           take(requesting);
           ph->memory.requests++;
           ph->memory.busy_cycles += when.end - when.start;
@@ -345,7 +395,7 @@ AcuStep AcuCore::execute(const Instr& in) {
           break;
         }
         default:
-          units_.plural(in, sregs_.data());
+          issue_plural(in);
           take(0);
           if (trace_ && in.op == Opcode::PSCAN) trace_->slice(isa::full_mnemonic(in), "scan", TraceTrack::Global, when.start, when.end - when.start);
           break;
@@ -385,6 +435,7 @@ AcuStep AcuCore::execute(const Instr& in) {
 }
 
 void AcuCore::finish() {
+  flush_pending();
   auto host_now = std::chrono::steady_clock::now();
   stats_.host.phase_seconds[stats_.phases()[phase_].name] += std::chrono::duration<double>(host_now - phase_host_start_).count();
   phase_host_start_ = host_now;

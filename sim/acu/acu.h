@@ -28,6 +28,8 @@ class DpuUnits {
  public:
   virtual ~DpuUnits() = default;
   virtual void plural(const isa::Instr& in, const uint32_t* s) = 0;
+  // Decoded lane-local instructions, run tile by tile (PeArrayCore::run_batch).
+  virtual void plural_batch(const PeOp* ops, size_t count) = 0;
   virtual uint64_t reduce(const isa::Instr& in) = 0;
   virtual bool any_active() = 0;
   virtual bool any_flag(unsigned f) = 0;
@@ -62,6 +64,13 @@ class AcuCore {
 
   // Moves the per-instruction counts into the stats and closes the trace's open phase.
   void finish();
+  // Fused execution (on unless turned off): runs of lane-local plural instructions wait in a
+  // batch and run tile by tile when something needs the PE state (or the batch is full). The
+  // timing, counts and faults are those of one instruction after another.
+  void set_fusion(bool on) { flush_pending(); fuse_ = on; }
+  bool fusion() const { return fuse_; }
+  // Runs the waiting batch: the PE state is then what the instructions issued so far made it.
+  void flush_pending();
   // Host time per phase counts from here (the front end's loading before it is not the run's).
   void start_host_clock() { phase_host_start_ = std::chrono::steady_clock::now(); }
 
@@ -81,6 +90,7 @@ class AcuCore {
   [[noreturn]] void fault(const std::string& msg) const;
 
   IssueTiming time_instruction(uint32_t pc, uint64_t dynamic_value);
+  void issue_plural(const isa::Instr& in);
 
   const MachineModel& m_;
   const isa::Program& prog_;
@@ -99,6 +109,14 @@ class AcuCore {
 
   // Per instruction, decided once at load.
   std::vector<uint8_t> area_, cls_, plural_;
+  // keeps_batch_: the instruction neither reads nor writes PE state beyond the enable bits
+  // (singular work, branches, the timer; lane-local plural work joins the batch), so a waiting
+  // batch need not run before it.
+  std::vector<uint8_t> keeps_batch_;
+  bool fuse_ = true;
+  std::vector<PeOp> pending_;
+  // A batch this long runs: its ops stay in L1 beside a tile's arrays.
+  static constexpr size_t kMaxBatch = 64;
   DpuTiming timing_;
   TimingTrace* timing_trace_ = nullptr;  // the run's stream, for re-timing (stats_.timing_trace)
 

@@ -121,6 +121,7 @@ int cmd_run(int argc, char** argv) {
       ("heatmap-of", po::value<std::string>()->default_value("load"), "what the heat map shows: load (messages sent per cluster), dst-load (received), blocked (refused attempts)")
       ("max-instructions", po::value<std::string>()->default_value(std::to_string(cli::kDefaultMaxInstructions)), "stop with an error after this many instructions (0: no limit)")
       ("plain", "run the cores without the SystemC kernel (same results; no VCD)")
+      ("no-fuse", "run each plural instruction over all PEs before the next (same results, slower host)")
       ("quantum", po::value<std::string>()->default_value("0"), "SystemC temporal decoupling: let the ACU run this many cycles ahead between events (0: one event per instruction)")
       ("quiet,q", "print only the program's console output")
       ("opt,O", po::value<int>()->default_value(1), "MPL programs: the compiler's optimisation level, 0, 1 or 2");
@@ -137,6 +138,7 @@ int cmd_run(int argc, char** argv) {
   if (!parse_fidelity(fid_name, &opt.fidelity))
     throw UserError("mpsim run: error: --fidelity must be functional, analytic or cycle, not '" + fid_name + "'");
   opt.use_systemc = !vm.count("plain");
+  opt.fuse = !vm.count("no-fuse");
   if (vm.count("trace")) opt.trace_path = vm["trace"].as<std::string>();
   if (vm.count("vcd")) opt.vcd_path = vm["vcd"].as<std::string>();
   opt.max_instructions = cli::count_option(vm, "max-instructions");

@@ -73,6 +73,7 @@ int cmd_render(int argc, char** argv) {
       ("trace", po::value<std::string>(), "Chrome/Perfetto trace")
       ("vcd", po::value<std::string>(), "ACU-level VCD")
       ("plain", "run without the SystemC kernel")
+      ("no-fuse", "run each plural instruction over all PEs before the next (same results, slower host)")
       ("quantum", po::value<std::string>()->default_value("1000"), "SystemC temporal decoupling in cycles (0: an event per instruction)")
       ("max-instructions", po::value<std::string>()->default_value(std::to_string(cli::kDefaultMaxInstructions)), "stop with an error after this many instructions (0: no limit)");
   po::variables_map vm;
@@ -139,6 +140,7 @@ int cmd_render(int argc, char** argv) {
   std::string fid = vm["fidelity"].as<std::string>();
   if (!parse_fidelity(fid, &req.run.fidelity)) throw bad("fidelity", fid, "functional, analytic or cycle");
   req.run.use_systemc = !vm.count("plain");
+  req.run.fuse = !vm.count("no-fuse");
   req.run.quantum_cycles = cli::count_option(vm, "quantum");
   req.run.max_instructions = cli::count_option(vm, "max-instructions");
   // Every output is checked before the render, so that a long run does not end in a lost file.

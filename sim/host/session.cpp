@@ -53,6 +53,7 @@ Session::Session(MachineModel model, isa::Program program, RunOptions options)
     units_ = std::make_unique<DirectUnits>(*cores_);
     plain_acu_ = std::make_unique<AcuCore>(model_, program_, *units_, options_.fidelity, stats_, *options_.console, trace_.get());
   }
+  acu().set_fusion(options_.fuse);
   if (!options_.heatmap_path.empty()) {
     acu().on_router_op = [this](uint64_t index, const RouterOpRecord& r) {
       bool pick = options_.heatmap_op >= 0 ? index == uint64_t(options_.heatmap_op) : (!heat_found_ || r.net.cycles > heat_cycles_);
@@ -110,8 +111,10 @@ void Session::run() {
     uint64_t executed = 0;
     while (!plain_acu_->halted()) {
       plain_acu_->step();
-      if (options_.max_instructions && ++executed >= options_.max_instructions && !plain_acu_->halted())
+      if (options_.max_instructions && ++executed >= options_.max_instructions && !plain_acu_->halted()) {
+        plain_acu_->flush_pending();  // the state the issued instructions made, as the SystemC run leaves it
         throw UserError(instruction_limit_message(program_, plain_acu_->pc(), options_.max_instructions));
+      }
     }
   }
   acu().finish();

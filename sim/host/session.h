@@ -29,6 +29,9 @@ struct RunOptions {
   HeatmapQuantity heatmap_of = HeatmapQuantity::SourceLoad;
   uint64_t max_instructions = 0;  // 0: no limit
   uint64_t quantum_cycles = 0;    // SystemC: wait every this many cycles (0: every instruction)
+  // Fused execution of plural code (AcuCore::set_fusion). Results are identical either way;
+  // off, each plural instruction sweeps all PEs before the next starts.
+  bool fuse = true;
 };
 
 class Machine;

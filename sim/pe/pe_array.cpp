@@ -264,180 +264,292 @@ void PeArrayCore::broadcast_bytes(uint32_t addr, const uint8_t* data, size_t n) 
 }
 
 // ---------------------------------------------------------------------------- plural execution
-void PeArrayCore::execute(const Instr& in, const uint32_t* s) {
+// Every instruction the array runs lane by lane is decoded into a PeOp (its kernel and the
+// arrays and singular values it reads) and run over a range of PEs. execute() runs one over all
+// PEs; run_batch() runs a batch tile by tile, each tile through every instruction, which is the
+// same because every kernel is lane-local. The per-PE checks stay in check(), ahead of any
+// kernel, so that a fault leaves the state as the instructions before it left it.
+namespace {
+
+void k_nop(const PeOp&, uint32_t, uint32_t) {}
+
+template <class T, class P>
+inline P* hi_at(P* p, uint32_t b) {
+  if constexpr (sizeof(T) == 8) return p + b;
+  else return nullptr;
+}
+
+template <class T, class S, bool Binary, bool SafeDiv>
+void k_arith_rr(const PeOp& o, uint32_t b, uint32_t n) {
+  uint32_t* dlo = o.d0 + b;
+  uint32_t* dhi = hi_at<T>(o.d1, b);
+  const uint32_t* alo = Binary ? o.a0 + b : nullptr;
+  const uint32_t* ahi = Binary ? hi_at<T>(o.a1, b) : nullptr;
+  const uint32_t* blo = o.b0 + b;
+  const uint32_t* bhi = hi_at<T>(o.b1, b);
+  const uint8_t* en = o.en + b;
+  masked_write_t<T>(dlo, dhi, en, n, [&](uint32_t i) {
+    T y = rd<T>(blo, bhi, i);
+    // Disabled PEs may hold a zero divisor (check() saw to the enabled ones): divide them by
+    // one, their result is discarded, so the host never traps.
+    if constexpr (SafeDiv) y = y == T(0) ? T(1) : y;
+    return S::apply(Binary ? rd<T>(alo, ahi, i) : T(0), y);
+  });
+}
+
+template <class T, class S>
+void k_arith_rs(const PeOp& o, uint32_t b, uint32_t n) {
+  uint32_t* dlo = o.d0 + b;
+  uint32_t* dhi = hi_at<T>(o.d1, b);
+  const uint32_t* alo = o.a0 + b;
+  const uint32_t* ahi = hi_at<T>(o.a1, b);
+  const uint8_t* en = o.en + b;
+  const T y = isa::from_words<T>(uint32_t(o.x), uint32_t(o.x >> 32));
+  masked_write_t<T>(dlo, dhi, en, n, [&](uint32_t i) { return S::apply(rd<T>(alo, ahi, i), y); });
+}
+
+// The same value on every PE (a unary operation of a singular operand, a broadcast).
+template <class T>
+void k_fill(const PeOp& o, uint32_t b, uint32_t n) {
+  const T r = isa::from_words<T>(uint32_t(o.x), uint32_t(o.x >> 32));
+  masked_write_t<T>(o.d0 + b, hi_at<T>(o.d1, b), o.en + b, n, [&](uint32_t) { return r; });
+}
+
+template <isa::Cond C>
+struct CmpOp {
+  template <class T>
+  static uint8_t apply(T a, T b) {
+    if constexpr (C == isa::Cond::Eq) return a == b;
+    else if constexpr (C == isa::Cond::Ne) return a != b;
+    else if constexpr (C == isa::Cond::Lt) return a < b;
+    else if constexpr (C == isa::Cond::Le) return a <= b;
+    else if constexpr (C == isa::Cond::Gt) return a > b;
+    else return a >= b;
+  }
+};
+
+template <class T, class Cmp, bool Preg>
+void k_cmp(const PeOp& o, uint32_t b, uint32_t n) {
+  const uint32_t* alo = o.a0 + b;
+  const uint32_t* ahi = hi_at<T>(o.a1, b);
+  if constexpr (Preg) {
+    const uint32_t* blo = o.b0 + b;
+    const uint32_t* bhi = hi_at<T>(o.b1, b);
+    masked_flag_write(o.fd + b, o.en + b, n, [&](uint32_t i) -> uint8_t { return Cmp::apply(rd<T>(alo, ahi, i), rd<T>(blo, bhi, i)); });
+  } else {
+    const T y = isa::from_words<T>(uint32_t(o.x), uint32_t(o.x >> 32));
+    masked_flag_write(o.fd + b, o.en + b, n, [&](uint32_t i) -> uint8_t { return Cmp::apply(rd<T>(alo, ahi, i), y); });
+  }
+}
+
+template <class T, bool Preg>
+void k_sel(const PeOp& o, uint32_t b, uint32_t n) {
+  const uint8_t* fs = o.fa + b;
+  const uint32_t* alo = o.a0 + b;
+  const uint32_t* ahi = hi_at<T>(o.a1, b);
+  if constexpr (Preg) {
+    const uint32_t* blo = o.b0 + b;
+    const uint32_t* bhi = hi_at<T>(o.b1, b);
+    masked_write_t<T>(o.d0 + b, hi_at<T>(o.d1, b), o.en + b, n, [&](uint32_t i) { return fs[i] ? rd<T>(alo, ahi, i) : rd<T>(blo, bhi, i); });
+  } else {
+    const T y = isa::from_words<T>(uint32_t(o.x), uint32_t(o.x >> 32));
+    masked_write_t<T>(o.d0 + b, hi_at<T>(o.d1, b), o.en + b, n, [&](uint32_t i) { return fs[i] ? rd<T>(alo, ahi, i) : y; });
+  }
+}
+
+template <class D, class S>
+void k_cvt(const PeOp& o, uint32_t b, uint32_t n) {
+  const isa::CvtMode mode = isa::CvtMode(o.u);
+  const uint32_t* alo = o.a0 + b;
+  const uint32_t* ahi = hi_at<S>(o.a1, b);
+  masked_write_t<D>(o.d0 + b, hi_at<D>(o.d1, b), o.en + b, n, [&](uint32_t i) { return isa::convert<D, S>(rd<S>(alo, ahi, i), mode); });
+}
+
+// i counts from the tile's start; the identity is of the PE, b + i.
+void k_id_iproc(const PeOp& o, uint32_t b, uint32_t n) {
+  masked_write(o.d0 + b, o.en + b, n, [b](uint32_t i) { return b + i; });
+}
+void k_id_ixproc(const PeOp& o, uint32_t b, uint32_t n) {
+  const uint32_t nx = o.u;
+  masked_write(o.d0 + b, o.en + b, n, [b, nx](uint32_t i) { return (b + i) % nx; });
+}
+void k_id_iyproc(const PeOp& o, uint32_t b, uint32_t n) {
+  const uint32_t nx = o.u;
+  masked_write(o.d0 + b, o.en + b, n, [b, nx](uint32_t i) { return (b + i) / nx; });
+}
+
+// Direct loads and stores: d0/d1 the words written (register or memory), a0/a1 those read.
+void k_copy(const PeOp& o, uint32_t b, uint32_t n) {
+  const uint32_t* m0 = o.a0 + b;
+  masked_write(o.d0 + b, o.en + b, n, [&](uint32_t i) { return m0[i]; });
+}
+void k_copy2(const PeOp& o, uint32_t b, uint32_t n) {
+  const uint32_t* m0 = o.a0 + b;
+  const uint32_t* m1 = o.a1 + b;
+  masked_write(o.d0 + b, o.en + b, n, [&](uint32_t i) { return m0[i]; });
+  masked_write(o.d1 + b, o.en + b, n, [&](uint32_t i) { return m1[i]; });
+}
+void k_ld_narrow(const PeOp& o, uint32_t b, uint32_t n) {
+  const uint32_t* m0 = o.a0 + b;
+  const DataType t = DataType(o.t);
+  const uint32_t off = o.u, bytes = o.v;
+  masked_write(o.d0 + b, o.en + b, n, [&](uint32_t i) { return extend(t, lane_read(m0[i], off, bytes)); });
+}
+void k_st_lane(const PeOp& o, uint32_t b, uint32_t n) {
+  uint32_t* m0 = o.d0 + b;
+  const uint32_t* r0 = o.a0 + b;
+  const uint32_t off = o.u, bytes = o.v;
+  masked_write(m0, o.en + b, n, [&](uint32_t i) { return lane_write(m0[i], off, bytes, r0[i]); });
+}
+
+// Indirect: b0 the per-PE index, x the singular base, mem the PE memory (stride u words apart).
+void k_ldx(const PeOp& o, uint32_t b, uint32_t n) {
+  const uint32_t* idx = o.b0 + b;
+  const uint8_t* en = o.en + b;
+  const uint32_t* mem = o.mem + b;
+  const uint32_t base = uint32_t(o.x), stride = o.u, bytes = o.v;
+  const DataType t = DataType(o.t);
+  // Disabled PEs may hold any index; read a safe word for them and discard it.
+  masked_write(o.d0 + b, en, n, [&](uint32_t i) {
+    uint32_t a = en[i] ? idx[i] + base : 0;
+    return extend(t, lane_read(mem[size_t(a / 4) * stride + i], a % 4, bytes));
+  });
+}
+void k_ldx64(const PeOp& o, uint32_t b, uint32_t n) {
+  const uint32_t* idx = o.b0 + b;
+  const uint8_t* en = o.en + b;
+  const uint32_t* mem = o.mem + b;
+  uint32_t* r0 = o.d0 + b;
+  uint32_t* r1 = o.d1 + b;
+  const uint32_t base = uint32_t(o.x), stride = o.u;
+  for (uint32_t i = 0; i < n; ++i) {
+    if (!en[i]) continue;
+    uint32_t a = idx[i] + base;
+    r0[i] = mem[size_t(a / 4) * stride + i];
+    r1[i] = mem[size_t(a / 4 + 1) * stride + i];
+  }
+}
+void k_stx(const PeOp& o, uint32_t b, uint32_t n) {
+  const uint32_t* idx = o.b0 + b;
+  const uint8_t* en = o.en + b;
+  uint32_t* memw = o.memw + b;
+  const uint32_t* r0 = o.a0 + b;
+  const uint32_t* r1 = o.v == 8 ? o.a1 + b : nullptr;
+  const uint32_t base = uint32_t(o.x), stride = o.u, bytes = o.v;
+  for (uint32_t i = 0; i < n; ++i) {
+    if (!en[i]) continue;
+    uint32_t a = idx[i] + base;
+    uint32_t& word = memw[size_t(a / 4) * stride + i];
+    if (bytes == 8) { word = r0[i]; memw[size_t(a / 4 + 1) * stride + i] = r1[i]; }
+    else word = lane_write(word, a % 4, bytes, r0[i]);
+  }
+}
+
+template <Opcode Op>
+void k_fbin(const PeOp& o, uint32_t b, uint32_t n) {
+  const uint8_t* fa = o.fa + b;
+  const uint8_t* fb = o.fb + b;
+  masked_flag_write(o.fd + b, o.en + b, n, [&](uint32_t i) -> uint8_t {
+    if constexpr (Op == Opcode::FAND) return fa[i] & fb[i];
+    else if constexpr (Op == Opcode::FOR) return fa[i] | fb[i];
+    else if constexpr (Op == Opcode::FXOR) return fa[i] ^ fb[i];
+    else return fa[i] & (fb[i] ^ 1);  // FANDN
+  });
+}
+template <bool Neg>
+void k_fun(const PeOp& o, uint32_t b, uint32_t n) {
+  const uint8_t* fa = o.fa + b;
+  masked_flag_write(o.fd + b, o.en + b, n, [&](uint32_t i) -> uint8_t { return Neg ? fa[i] ^ 1 : fa[i]; });
+}
+void k_fset(const PeOp& o, uint32_t b, uint32_t n) {
+  const uint8_t v = uint8_t(o.x);
+  masked_flag_write(o.fd + b, o.en + b, n, [&](uint32_t) { return v; });
+}
+void k_pflag(const PeOp& o, uint32_t b, uint32_t n) {
+  const uint8_t* fa = o.fa + b;
+  masked_write(o.d0 + b, o.en + b, n, [&](uint32_t i) { return uint32_t(fa[i]); });
+}
+
+// The raw bits of a singular operand (register pair or immediate) as type T holds them.
+template <class T>
+uint64_t raw_of(T v) { return uint64_t(isa::hi_word(v)) << 32 | isa::lo_word(v); }
+
+uint64_t direct_address(const Instr& in, const uint32_t* s) {
+  return (uint64_t(in.b == isa::kNoReg ? 0 : s[in.b]) + uint64_t(in.imm)) & 0xffffffffu;  // 32-bit words on both sides
+}
+uint32_t indirect_base(const Instr& in, const uint32_t* s) {
+  return uint32_t((in.b == isa::kNoReg ? 0 : s[in.b]) + uint64_t(in.imm));
+}
+
+}  // namespace
+
+bool PeArrayCore::lane_local(const Instr& in) {
+  switch (isa::op_info(in.op).format) {
+    case Format::P_BIN: case Format::P_UN: case Format::P_CMP: case Format::P_SEL: case Format::P_CVT:
+    case Format::P_ID: case Format::P_LD: case Format::P_ST: case Format::P_LDX: case Format::P_STX:
+    case Format::F_BIN: case Format::F_UN: case Format::F_SET: case Format::P_FLAG:
+      return true;
+    default:
+      return false;
+  }
+}
+
+bool PeArrayCore::needs_check(const Instr& in, const uint32_t* s) const {
+  const isa::OpInfo& info = isa::op_info(in.op);
+  switch (info.format) {
+    case Format::P_BIN:
+      return isa::with_type(in.t, [&](auto z) -> bool {
+        using T = decltype(z);
+        if constexpr (std::is_integral_v<T>) {
+          if (info.sem != Sem::Div && info.sem != Sem::Rem) return false;
+          return in.xkind == OperandKind::Preg || scalar_operand<T>(in, s) == T(0);
+        }
+        return false;
+      });
+    case Format::P_LD: case Format::P_ST: {
+      uint64_t addr = direct_address(in, s);
+      unsigned bytes = isa::width_bytes(in.t);
+      return addr + bytes > mem_bytes_ || addr % bytes;
+    }
+    case Format::P_LDX: case Format::P_STX:
+      return true;
+    default:
+      return false;
+  }
+}
+
+bool PeArrayCore::check(const Instr& in, const uint32_t* s) const {
   const isa::OpInfo& info = isa::op_info(in.op);
   const uint8_t* en = enable_.get();
   const uint32_t n = npe_;
-
   switch (info.format) {
     case Format::P_BIN:
-    case Format::P_UN: {
-      bool binary = info.format == Format::P_BIN;
-      isa::with_type(in.t, [&](auto z) {
+      return isa::with_type(in.t, [&](auto z) -> bool {
         using T = decltype(z);
-        isa::with_sem(info.sem, [&](auto sem) {
-          using S = decltype(sem);
-          uint32_t* dlo = reg(in.a);
-          uint32_t* dhi = wide(in.t) ? reg(in.a + 1) : nullptr;
-          const uint32_t* alo = binary ? reg(in.b) : nullptr;
-          const uint32_t* ahi = binary && wide(in.t) ? reg(in.b + 1) : nullptr;
-          bool is_div = info.sem == Sem::Div || info.sem == Sem::Rem;
+        if constexpr (std::is_integral_v<T>) {
+          if (info.sem != Sem::Div && info.sem != Sem::Rem) return true;
           if (in.xkind == OperandKind::Preg) {
             const uint32_t* blo = reg(in.c);
             const uint32_t* bhi = wide(in.t) ? reg(in.c + 1) : nullptr;
-            if constexpr (std::is_integral_v<T>) {
-              if (is_div) {
-                for (uint32_t i = 0; i < n; ++i)
-                  if (en[i] && rd<T>(blo, bhi, i) == T(0))
-                    throw PeFault(i, pe_name(i) + ": integer division by zero");
-                // Disabled PEs may hold a zero divisor: divide them by one (their result is
-                // discarded) so the host never traps.
-                masked_write_t<T>(dlo, dhi, en, n, [&](uint32_t i) {
-                  T b = rd<T>(blo, bhi, i);
-                  return S::apply(binary ? rd<T>(alo, ahi, i) : T(0), b == T(0) ? T(1) : b);
-                });
-                return;
-              }
-            }
-            masked_write_t<T>(dlo, dhi, en, n, [&](uint32_t i) {
-              return S::apply(binary ? rd<T>(alo, ahi, i) : T(0), rd<T>(blo, bhi, i));
-            });
-          } else {
-            T b = scalar_operand<T>(in, s);
-            if constexpr (std::is_integral_v<T>) {
-              if (is_div && b == T(0)) {
-                for (uint32_t i = 0; i < n; ++i) if (en[i]) throw PeFault(i, pe_name(i) + ": integer division by zero");
-                return;
-              }
-            }
-            if (binary) masked_write_t<T>(dlo, dhi, en, n, [&](uint32_t i) { return S::apply(rd<T>(alo, ahi, i), b); });
-            else {
-              T r = S::apply(T(0), b);  // the same value on every PE
-              masked_write_t<T>(dlo, dhi, en, n, [&](uint32_t) { return r; });
-            }
+            for (uint32_t i = 0; i < n; ++i)
+              if (en[i] && rd<T>(blo, bhi, i) == T(0)) throw PeFault(i, pe_name(i) + ": integer division by zero");
+          } else if (scalar_operand<T>(in, s) == T(0)) {
+            for (uint32_t i = 0; i < n; ++i) if (en[i]) throw PeFault(i, pe_name(i) + ": integer division by zero");
+            return false;  // nothing enabled: nothing divides
           }
-        });
-      });
-      return;
-    }
-
-    case Format::P_CMP: {
-      auto cc = static_cast<isa::Cond>(in.sub);
-      uint8_t* fd = flag(in.a);
-      isa::with_type(in.t, [&](auto z) {
-        using T = decltype(z);
-        const uint32_t* alo = reg(in.b);
-        const uint32_t* ahi = wide(in.t) ? reg(in.b + 1) : nullptr;
-        auto run = [&](auto cmp) {
-          if (in.xkind == OperandKind::Preg) {
-            const uint32_t* blo = reg(in.c);
-            const uint32_t* bhi = wide(in.t) ? reg(in.c + 1) : nullptr;
-            masked_flag_write(fd, en, n, [&](uint32_t i) -> uint8_t { return cmp(rd<T>(alo, ahi, i), rd<T>(blo, bhi, i)); });
-          } else {
-            T b = scalar_operand<T>(in, s);
-            masked_flag_write(fd, en, n, [&](uint32_t i) -> uint8_t { return cmp(rd<T>(alo, ahi, i), b); });
-          }
-        };
-        switch (cc) {
-          case isa::Cond::Eq: run([](T a, T b) -> uint8_t { return a == b; }); break;
-          case isa::Cond::Ne: run([](T a, T b) -> uint8_t { return a != b; }); break;
-          case isa::Cond::Lt: run([](T a, T b) -> uint8_t { return a < b; }); break;
-          case isa::Cond::Le: run([](T a, T b) -> uint8_t { return a <= b; }); break;
-          case isa::Cond::Gt: run([](T a, T b) -> uint8_t { return a > b; }); break;
-          case isa::Cond::Ge: run([](T a, T b) -> uint8_t { return a >= b; }); break;
-          default: break;
         }
+        return true;
       });
-      return;
-    }
-
-    case Format::P_SEL: {
-      const uint8_t* fs = flag(in.d);
-      isa::with_type(in.t, [&](auto z) {
-        using T = decltype(z);
-        uint32_t* dlo = reg(in.a);
-        uint32_t* dhi = wide(in.t) ? reg(in.a + 1) : nullptr;
-        const uint32_t* alo = reg(in.b);
-        const uint32_t* ahi = wide(in.t) ? reg(in.b + 1) : nullptr;
-        if (in.xkind == OperandKind::Preg) {
-          const uint32_t* blo = reg(in.c);
-          const uint32_t* bhi = wide(in.t) ? reg(in.c + 1) : nullptr;
-          masked_write_t<T>(dlo, dhi, en, n, [&](uint32_t i) { return fs[i] ? rd<T>(alo, ahi, i) : rd<T>(blo, bhi, i); });
-        } else {
-          T b = scalar_operand<T>(in, s);
-          masked_write_t<T>(dlo, dhi, en, n, [&](uint32_t i) { return fs[i] ? rd<T>(alo, ahi, i) : b; });
-        }
-      });
-      return;
-    }
-
-    case Format::P_CVT: {
-      isa::CvtMode mode = isa::cvt_mode(info.sem);
-      isa::with_type(in.t, [&](auto zd) {
-        using D = decltype(zd);
-        isa::with_type(in.t2, [&](auto zs) {
-          using S = decltype(zs);
-          uint32_t* dlo = reg(in.a);
-          uint32_t* dhi = wide(in.t) ? reg(in.a + 1) : nullptr;
-          const uint32_t* alo = reg(in.b);
-          const uint32_t* ahi = wide(in.t2) ? reg(in.b + 1) : nullptr;
-          masked_write_t<D>(dlo, dhi, en, n, [&](uint32_t i) { return isa::convert<D, S>(rd<S>(alo, ahi, i), mode); });
-        });
-      });
-      return;
-    }
-
-    case Format::P_ID: {
-      uint32_t* d = reg(in.a);
-      auto sel = static_cast<isa::IdSel>(in.sub);
-      const uint32_t nx = nx_;
-      if (sel == isa::IdSel::Iproc) masked_write(d, en, n, [](uint32_t i) { return i; });
-      else if (sel == isa::IdSel::Ixproc) masked_write(d, en, n, [nx](uint32_t i) { return i % nx; });
-      else masked_write(d, en, n, [nx](uint32_t i) { return i / nx; });
-      return;
-    }
-
-    case Format::P_LD:
-    case Format::P_ST: {
-      uint64_t addr = uint64_t(in.b == isa::kNoReg ? 0 : s[in.b]) + uint64_t(in.imm);
-      addr &= 0xffffffffu;  // addresses are 32-bit words on both sides
-      unsigned bytes = isa::width_bytes(in.t);
-      // One address for all: check once (name the first active PE, or PE 0).
+    case Format::P_LD: case Format::P_ST: {
+      // One address for all: check once (name the first active PE).
       uint32_t who = 0;
       while (who < n && !en[who]) ++who;
-      if (who == n) return;  // nothing enabled: no access, no fault
-      check_address(who, addr, bytes);
-      uint32_t w = uint32_t(addr / 4), off = uint32_t(addr % 4);
-      uint32_t* m0 = mem_words(w);
-      uint32_t* r0 = reg(in.a);
-      if (info.format == Format::P_LD) {
-        if (bytes == 8) {
-          uint32_t* m1 = mem_words(w + 1);
-          uint32_t* r1 = reg(in.a + 1);
-          masked_write(r0, en, n, [&](uint32_t i) { return m0[i]; });
-          masked_write(r1, en, n, [&](uint32_t i) { return m1[i]; });
-        } else if (bytes == 4) {
-          masked_write(r0, en, n, [&](uint32_t i) { return m0[i]; });
-        } else {
-          DataType t = in.t;
-          masked_write(r0, en, n, [&](uint32_t i) { return extend(t, lane_read(m0[i], off, bytes)); });
-        }
-      } else {
-        if (bytes == 8) {
-          uint32_t* m1 = mem_words(w + 1);
-          const uint32_t* r1 = reg(in.a + 1);
-          masked_write(m0, en, n, [&](uint32_t i) { return r0[i]; });
-          masked_write(m1, en, n, [&](uint32_t i) { return r1[i]; });
-        } else {
-          masked_write(m0, en, n, [&](uint32_t i) { return lane_write(m0[i], off, bytes, r0[i]); });
-        }
-      }
-      return;
+      if (who == n) return false;  // nothing enabled: no access, no fault
+      check_address(who, direct_address(in, s), isa::width_bytes(in.t));
+      return true;
     }
-
-    case Format::P_LDX:
-    case Format::P_STX: {
-      uint32_t base = uint32_t((in.b == isa::kNoReg ? 0 : s[in.b]) + uint64_t(in.imm));
+    case Format::P_LDX: case Format::P_STX: {
+      uint32_t base = indirect_base(in, s);
       unsigned bytes = isa::width_bytes(in.t);
       const uint32_t* idx = reg(in.c);
       for (uint32_t i = 0; i < n; ++i)
@@ -445,106 +557,236 @@ void PeArrayCore::execute(const Instr& in, const uint32_t* s) {
           uint32_t a = idx[i] + base;
           if (uint64_t(a) + bytes > mem_bytes_ || a % bytes) check_address(i, a, bytes);
         }
-      const uint32_t stride = stride_;
-      const uint32_t* mem = mem_.get();
-      uint32_t* r0 = reg(in.a);
-      if (info.format == Format::P_LDX) {
-        DataType t = in.t;
-        if (bytes == 8) {
-          uint32_t* r1 = reg(in.a + 1);
-          for (uint32_t i = 0; i < n; ++i) {
-            if (!en[i]) continue;
-            uint32_t a = idx[i] + base;
-            r0[i] = mem[size_t(a / 4) * stride + i];
-            r1[i] = mem[size_t(a / 4 + 1) * stride + i];
-          }
-        } else {
-          // Disabled PEs may hold any index; read a safe word for them and discard it.
-          masked_write(r0, en, n, [&](uint32_t i) {
-            uint32_t a = en[i] ? idx[i] + base : 0;
-            return extend(t, lane_read(mem[size_t(a / 4) * stride + i], a % 4, bytes));
-          });
-        }
-      } else {
-        uint32_t* memw = mem_.get();
-        const uint32_t* r1 = bytes == 8 ? reg(in.a + 1) : nullptr;
-        for (uint32_t i = 0; i < n; ++i) {
-          if (!en[i]) continue;
-          uint32_t a = idx[i] + base;
-          uint32_t& word = memw[size_t(a / 4) * stride + i];
-          if (bytes == 8) { word = r0[i]; memw[size_t(a / 4 + 1) * stride + i] = r1[i]; }
-          else word = lane_write(word, a % 4, bytes, r0[i]);
-        }
-      }
-      return;
+      return true;
     }
-
-    case Format::F_BIN: {
-      uint8_t* fd = flag(in.a);
-      const uint8_t* fa = flag(in.b);
-      const uint8_t* fb = flag(in.c);
-      auto run = [&](auto op) {
-        masked_flag_write(fd, en, n, [&](uint32_t i) -> uint8_t { return op(fa[i], fb[i]); });
-      };
-      switch (in.op) {
-        case Opcode::FAND: run([](uint8_t a, uint8_t b) -> uint8_t { return a & b; }); break;
-        case Opcode::FOR: run([](uint8_t a, uint8_t b) -> uint8_t { return a | b; }); break;
-        case Opcode::FXOR: run([](uint8_t a, uint8_t b) -> uint8_t { return a ^ b; }); break;
-        default: run([](uint8_t a, uint8_t b) -> uint8_t { return a & (b ^ 1); }); break;  // FANDN
-      }
-      return;
-    }
-    case Format::F_UN: {
-      uint8_t* fd = flag(in.a);
-      const uint8_t* fa = flag(in.b);
-      bool neg = in.op == Opcode::FNOT;
-      masked_flag_write(fd, en, n, [&](uint32_t i) -> uint8_t { return neg ? fa[i] ^ 1 : fa[i]; });
-      return;
-    }
-    case Format::F_SET: {
-      uint8_t* fd = flag(in.a);
-      uint8_t v = uint8_t(in.imm);
-      masked_flag_write(fd, en, n, [&](uint32_t) { return v; });
-      return;
-    }
-    case Format::P_FLAG: {
-      const uint8_t* fa = flag(in.b);
-      masked_write(reg(in.a), en, n, [&](uint32_t i) { return uint32_t(fa[i]); });
-      return;
-    }
-
-    case Format::EN_OPTF: case Format::EN_F: case Format::EN_N: case Format::EN_NONE:
-      enable_op(in);
-      return;
-
-    case Format::P_SCAN: {
-      auto op = static_cast<isa::ReduceOp>(in.sub);
-      const uint8_t* seg = in.d == isa::kNoReg ? nullptr : flag(in.d);
-      isa::with_type(in.t, [&](auto z) {
-        using T = decltype(z);
-        uint32_t* dlo = reg(in.a);
-        uint32_t* dhi = wide(in.t) ? reg(in.a + 1) : nullptr;
-        const uint32_t* alo = reg(in.b);
-        const uint32_t* ahi = wide(in.t) ? reg(in.b + 1) : nullptr;
-        // Inclusive, in iproc order over the active PEs; a set segment flag on an active PE
-        // starts a new segment there.
-        T acc = isa::reduce_identity<T>(op);
-        for (uint32_t i = 0; i < n; ++i) {
-          if (!en[i]) continue;
-          if (seg && seg[i]) acc = isa::reduce_identity<T>(op);
-          acc = isa::reduce_step(op, acc, rd<T>(alo, ahi, i));
-          dlo[i] = isa::lo_word(acc);
-          if constexpr (sizeof(T) == 8) dhi[i] = isa::hi_word(acc);
-        }
-      });
-      return;
-    }
-
     default:
-      throw MachineFault(std::string("the PE array cannot execute ") + info.mnemonic);
+      return true;
   }
 }
 
+PeOp PeArrayCore::decode(const Instr& in, const uint32_t* s) {
+  const isa::OpInfo& info = isa::op_info(in.op);
+  PeOp o;
+  o.en = enable_.get();
+  auto hi = [&](unsigned r, DataType t) -> uint32_t* { return wide(t) ? reg(r + 1) : nullptr; };
+  switch (info.format) {
+    case Format::P_BIN:
+    case Format::P_UN: {
+      const bool binary = info.format == Format::P_BIN;
+      o.d0 = reg(in.a);
+      o.d1 = hi(in.a, in.t);
+      if (binary) { o.a0 = reg(in.b); o.a1 = hi(in.b, in.t); }
+      isa::with_type(in.t, [&](auto z) {
+        using T = decltype(z);
+        isa::with_sem(info.sem, [&](auto sem) {
+          using S = decltype(sem);
+          if (in.xkind == OperandKind::Preg) {
+            o.b0 = reg(in.c);
+            o.b1 = hi(in.c, in.t);
+            constexpr bool safe = std::is_integral_v<T> && (std::is_same_v<S, isa::SemDiv> || std::is_same_v<S, isa::SemRem>);
+            o.run = binary ? &k_arith_rr<T, S, true, safe> : &k_arith_rr<T, S, false, safe>;
+          } else if (binary) {
+            o.x = raw_of(scalar_operand<T>(in, s));
+            o.run = &k_arith_rs<T, S>;
+          } else {
+            o.x = raw_of(S::apply(T(0), scalar_operand<T>(in, s)));  // the same value on every PE
+            o.run = &k_fill<T>;
+          }
+        });
+      });
+      return o;
+    }
+
+    case Format::P_CMP: {
+      o.fd = flag(in.a);
+      o.a0 = reg(in.b);
+      o.a1 = hi(in.b, in.t);
+      const bool preg = in.xkind == OperandKind::Preg;
+      if (preg) { o.b0 = reg(in.c); o.b1 = hi(in.c, in.t); }
+      isa::with_type(in.t, [&](auto z) {
+        using T = decltype(z);
+        if (!preg) o.x = raw_of(scalar_operand<T>(in, s));
+        auto pick = [&](auto cmp) {
+          using C = decltype(cmp);
+          o.run = preg ? &k_cmp<T, C, true> : &k_cmp<T, C, false>;
+        };
+        switch (static_cast<isa::Cond>(in.sub)) {
+          case isa::Cond::Eq: pick(CmpOp<isa::Cond::Eq>{}); break;
+          case isa::Cond::Ne: pick(CmpOp<isa::Cond::Ne>{}); break;
+          case isa::Cond::Lt: pick(CmpOp<isa::Cond::Lt>{}); break;
+          case isa::Cond::Le: pick(CmpOp<isa::Cond::Le>{}); break;
+          case isa::Cond::Gt: pick(CmpOp<isa::Cond::Gt>{}); break;
+          case isa::Cond::Ge: pick(CmpOp<isa::Cond::Ge>{}); break;
+          default: break;
+        }
+      });
+      if (!o.run) o.run = &k_nop;  // no such condition: the flag is left as it was
+      return o;
+    }
+
+    case Format::P_SEL: {
+      o.fa = flag(in.d);
+      o.d0 = reg(in.a);
+      o.d1 = hi(in.a, in.t);
+      o.a0 = reg(in.b);
+      o.a1 = hi(in.b, in.t);
+      const bool preg = in.xkind == OperandKind::Preg;
+      if (preg) { o.b0 = reg(in.c); o.b1 = hi(in.c, in.t); }
+      isa::with_type(in.t, [&](auto z) {
+        using T = decltype(z);
+        if (preg) o.run = &k_sel<T, true>;
+        else { o.x = raw_of(scalar_operand<T>(in, s)); o.run = &k_sel<T, false>; }
+      });
+      return o;
+    }
+
+    case Format::P_CVT: {
+      o.u = uint32_t(isa::cvt_mode(info.sem));
+      o.d0 = reg(in.a);
+      o.d1 = hi(in.a, in.t);
+      o.a0 = reg(in.b);
+      o.a1 = hi(in.b, in.t2);
+      isa::with_type(in.t, [&](auto zd) {
+        using D = decltype(zd);
+        isa::with_type(in.t2, [&](auto zs) { o.run = &k_cvt<D, decltype(zs)>; });
+      });
+      return o;
+    }
+
+    case Format::P_ID: {
+      o.d0 = reg(in.a);
+      o.u = nx_;
+      auto sel = static_cast<isa::IdSel>(in.sub);
+      o.run = sel == isa::IdSel::Iproc ? &k_id_iproc : sel == isa::IdSel::Ixproc ? &k_id_ixproc : &k_id_iyproc;
+      return o;
+    }
+
+    case Format::P_LD:
+    case Format::P_ST: {
+      // check() has seen the address in range (or no PE enabled, and then no kernel runs).
+      uint64_t addr = direct_address(in, s);
+      unsigned bytes = isa::width_bytes(in.t);
+      uint32_t w = uint32_t(addr / 4);
+      o.u = uint32_t(addr % 4);
+      o.v = bytes;
+      o.t = uint8_t(in.t);
+      if (info.format == Format::P_LD) {
+        o.d0 = reg(in.a);
+        o.a0 = mem_words(w);
+        if (bytes == 8) { o.d1 = reg(in.a + 1); o.a1 = mem_words(w + 1); o.run = &k_copy2; }
+        else o.run = bytes == 4 ? &k_copy : &k_ld_narrow;
+      } else {
+        o.d0 = mem_words(w);
+        o.a0 = reg(in.a);
+        if (bytes == 8) { o.d1 = mem_words(w + 1); o.a1 = reg(in.a + 1); o.run = &k_copy2; }
+        else o.run = &k_st_lane;
+      }
+      return o;
+    }
+
+    case Format::P_LDX:
+    case Format::P_STX: {
+      unsigned bytes = isa::width_bytes(in.t);
+      o.x = indirect_base(in, s);
+      o.u = stride_;
+      o.v = bytes;
+      o.t = uint8_t(in.t);
+      o.b0 = reg(in.c);
+      o.mem = mem_.get();
+      o.memw = mem_.get();
+      if (info.format == Format::P_LDX) {
+        o.d0 = reg(in.a);
+        if (bytes == 8) { o.d1 = reg(in.a + 1); o.run = &k_ldx64; }
+        else o.run = &k_ldx;
+      } else {
+        o.a0 = reg(in.a);
+        if (bytes == 8) o.a1 = reg(in.a + 1);
+        o.run = &k_stx;
+      }
+      return o;
+    }
+
+    case Format::F_BIN:
+      o.fd = flag(in.a);
+      o.fa = flag(in.b);
+      o.fb = flag(in.c);
+      switch (in.op) {
+        case Opcode::FAND: o.run = &k_fbin<Opcode::FAND>; break;
+        case Opcode::FOR: o.run = &k_fbin<Opcode::FOR>; break;
+        case Opcode::FXOR: o.run = &k_fbin<Opcode::FXOR>; break;
+        default: o.run = &k_fbin<Opcode::FANDN>; break;
+      }
+      return o;
+    case Format::F_UN:
+      o.fd = flag(in.a);
+      o.fa = flag(in.b);
+      o.run = in.op == Opcode::FNOT ? &k_fun<true> : &k_fun<false>;
+      return o;
+    case Format::F_SET:
+      o.fd = flag(in.a);
+      o.x = uint8_t(in.imm);
+      o.run = &k_fset;
+      return o;
+    case Format::P_FLAG:
+      o.d0 = reg(in.a);
+      o.fa = flag(in.b);
+      o.run = &k_pflag;
+      return o;
+
+    default:
+      throw MachineFault(std::string("the PE array cannot execute ") + info.mnemonic + " lane by lane");
+  }
+}
+
+void PeArrayCore::run_batch(const PeOp* ops, size_t count) {
+  if (count == 1) { ops[0].run(ops[0], 0, npe_); return; }
+  for (uint32_t b = 0; b < npe_; b += tile_) {
+    const uint32_t len = std::min(tile_, npe_ - b);
+    for (size_t k = 0; k < count; ++k) ops[k].run(ops[k], b, len);
+  }
+}
+
+void PeArrayCore::execute(const Instr& in, const uint32_t* s) {
+  const isa::OpInfo& info = isa::op_info(in.op);
+  switch (info.format) {
+    case Format::EN_OPTF: case Format::EN_F: case Format::EN_N: case Format::EN_NONE:
+      enable_op(in);
+      return;
+    case Format::P_SCAN:
+      scan(in);
+      return;
+    default:
+      break;
+  }
+  if (!lane_local(in)) throw MachineFault(std::string("the PE array cannot execute ") + info.mnemonic);
+  if (!check(in, s)) return;
+  PeOp op = decode(in, s);
+  op.run(op, 0, npe_);
+}
+
+void PeArrayCore::scan(const Instr& in) {
+  const uint8_t* en = enable_.get();
+  const uint32_t n = npe_;
+  auto op = static_cast<isa::ReduceOp>(in.sub);
+  const uint8_t* seg = in.d == isa::kNoReg ? nullptr : flag(in.d);
+  isa::with_type(in.t, [&](auto z) {
+    using T = decltype(z);
+    uint32_t* dlo = reg(in.a);
+    uint32_t* dhi = wide(in.t) ? reg(in.a + 1) : nullptr;
+    const uint32_t* alo = reg(in.b);
+    const uint32_t* ahi = wide(in.t) ? reg(in.b + 1) : nullptr;
+    // Inclusive, in iproc order over the active PEs; a set segment flag on an active PE
+    // starts a new segment there.
+    T acc = isa::reduce_identity<T>(op);
+    for (uint32_t i = 0; i < n; ++i) {
+      if (!en[i]) continue;
+      if (seg && seg[i]) acc = isa::reduce_identity<T>(op);
+      acc = isa::reduce_step(op, acc, rd<T>(alo, ahi, i));
+      dlo[i] = isa::lo_word(acc);
+      if constexpr (sizeof(T) == 8) dhi[i] = isa::hi_word(acc);
+    }
+  });
+}
 uint64_t PeArrayCore::reduce(const Instr& in) {
   auto op = static_cast<isa::ReduceOp>(in.sub);
   const uint8_t* en = enable_.get();

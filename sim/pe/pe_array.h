@@ -7,6 +7,7 @@
 // model charges every instruction) but their state is never written.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <memory>
 #include <stdexcept>
@@ -29,6 +30,30 @@ class PeFault : public std::runtime_error {
 class MachineFault : public std::runtime_error {
  public:
   explicit MachineFault(const std::string& what) : std::runtime_error(what) {}
+};
+
+// A plural instruction decoded against the PE array's state: its loop and the arrays and
+// singular values it works on, resolved when the ACU issues it (later singular instructions may
+// change the registers it read). Every kernel is lane-local: PE i reads and writes index i only,
+// so a batch of them run tile by tile over the PEs gives what they give one after another.
+struct PeOp {
+  using Kernel = void (*)(const PeOp&, uint32_t begin, uint32_t n);
+  Kernel run = nullptr;
+  uint32_t* d0 = nullptr;  // written: a register (pair) or PE memory words
+  uint32_t* d1 = nullptr;
+  const uint32_t* a0 = nullptr;  // read: first operand (pair), or the words a load or store copies
+  const uint32_t* a1 = nullptr;
+  const uint32_t* b0 = nullptr;  // read: second operand (pair), or an indirect access's index
+  const uint32_t* b1 = nullptr;
+  uint8_t* fd = nullptr;
+  const uint8_t* fa = nullptr;
+  const uint8_t* fb = nullptr;
+  const uint8_t* en = nullptr;
+  const uint32_t* mem = nullptr;  // indirect accesses: all of PE memory
+  uint32_t* memw = nullptr;
+  uint64_t x = 0;  // a singular operand's raw bits, a constant result, or an indirect base
+  uint32_t u = 0, v = 0;  // a conversion's mode, nxproc, a byte offset or stride; access bytes
+  uint8_t t = 0;          // a narrow load's type
 };
 
 class PeArrayCore {
@@ -57,6 +82,21 @@ class PeArrayCore {
   // ---- plural instructions (compute, memory, flags, enable, scans): s is the ACU's register
   // file, for singular operands (broadcasts, base addresses).
   void execute(const isa::Instr& in, const uint32_t* s);
+
+  // ---- the same in parts, for fused execution (the ACU defers runs of lane-local instructions
+  // and runs them as one batch). execute() is check(), decode() and the kernel over all PEs.
+  // Whether the instruction is one decode() takes (computing, flags, PE memory).
+  static bool lane_local(const isa::Instr& in);
+  // Whether it can fault on some PE given the singular operands (an indirect address, a plural
+  // divisor, a direct address out of range): then check() must see the state before it runs.
+  bool needs_check(const isa::Instr& in, const uint32_t* s) const;
+  // Throws the PeFault execute() would; false when the instruction would do nothing at all.
+  bool check(const isa::Instr& in, const uint32_t* s) const;
+  PeOp decode(const isa::Instr& in, const uint32_t* s);
+  // Runs the ops in order, each tile of tile() PEs through all of them before the next tile.
+  void run_batch(const PeOp* ops, size_t count);
+  uint32_t tile() const { return tile_; }
+  void set_tile(uint32_t pes) { tile_ = std::max<uint32_t>(64, pes / 64 * 64); }
   // Reductions and global OR return their singular result as raw 64 bits.
   uint64_t reduce(const isa::Instr& in);
   bool any_flag(unsigned f) const;
@@ -86,8 +126,12 @@ class PeArrayCore {
 
  private:
   void enable_op(const isa::Instr& in);
+  void scan(const isa::Instr& in);
 
   uint32_t nx_, ny_, npe_, stride_, nregs_, nflags_, mem_bytes_, max_depth_;
+  // PEs per tile of a fused batch: a multiple of 64 (cache lines of every array), small enough
+  // that a batch's registers and flags for one tile stay in L1/L2.
+  uint32_t tile_ = 1024;
   uint32_t path_w_, path_h_;  // a memory path's PEs: a path_w_ x path_h_ tile of the grid
   bool path_active_valid_ = false;
   uint32_t path_active_ = 0;

@@ -1,7 +1,8 @@
 // Host speed of the PE array: nanoseconds per PE per plural instruction on a 16K machine, for
 // the simple ALU operations the issue names (32-bit integer add, float multiply) and a few
 // others, medians over repeated runs. Two views: the bare loop (PeArrayCore::execute) and a
-// whole program through the ACU (fetch, decode, dispatch, accounting included).
+// whole program through the ACU (fetch, decode, dispatch, accounting included), fused (runs of
+// plural instructions executed tile by tile) and not, with the ratio of the two in one run.
 #include <algorithm>
 #include <sstream>
 #include <chrono>
@@ -46,7 +47,8 @@ double bare_loop(PeArrayCore& pe, const isa::Instr& in, int reps, int runs) {
   return median(per);
 }
 
-double whole_program(const MachineModel& m, const std::string& body, int instrs, int runs) {
+// ns per PE per plural instruction (`instrs` of them in the run).
+double whole_program(const MachineModel& m, const std::string& body, int instrs, int runs, bool fuse) {
   std::vector<double> per;
   for (int r = 0; r < runs; ++r) {
     isa::Program p = isa::assemble_or_throw(SourceFile("bench.s", body));
@@ -55,6 +57,7 @@ double whole_program(const MachineModel& m, const std::string& body, int instrs,
     RunStats stats;
     std::ostringstream out;
     AcuCore acu(m, p, units, Fidelity::Cycle, stats, out, nullptr);
+    acu.set_fusion(fuse);
     auto t0 = Clock::now();
     while (!acu.halted()) acu.step();
     double ns = std::chrono::duration<double, std::nano>(Clock::now() - t0).count();
@@ -112,10 +115,24 @@ int main(int argc, char** argv) {
   std::string add = "pmov.i32 p2, 7\npmov.i32 p4, 3\n", mul = "pmov.f32 p2, 1.5\npmov.f32 p4, 0.5\n";
   for (int k = 0; k < n; ++k) { add += "padd.i32 p6, p2, p4\n"; mul += "pmul.f32 p6, p2, p4\n"; }
   add += "halt\n"; mul += "halt\n";
-  std::printf("\n%-34s %12s %16s\n", "whole program through the ACU", "ns/PE/instr", "PE-ops/s");
-  double a = whole_program(m, add, n + 2, runs), b = whole_program(m, mul, n + 2, runs);
-  std::printf("%-34s %12.3f %16.3g\n", "padd.i32", a, 1e9 / a);
-  std::printf("%-34s %12.3f %16.3g\n", "pmul.f32", b, 1e9 / b);
+  // A basic block in a loop, as compiled plural code runs: arithmetic, a compare and select,
+  // a store and a load, singular loop control.
+  const int iters = 500;
+  std::string block =
+      ".pdata\nbuf: .space 64\n.text\n"
+      "        pid p0, iproc\n        pcvt.f32.u32 p1, p0\n        smov.u32 s1, 0\n        smov.u32 s2, 8\n"
+      "loop:   pmul.f32 p2, p1, 0.5\n        padd.f32 p3, p2, p1\n        pcmp.lt.f32 f1, p3, 1000.0\n"
+      "        psel.f32 p4, f1, p3, p2\n        pst.f32 p4, [s2 + buf]\n        pld.f32 p5, [s2 + buf]\n"
+      "        psub.f32 p1, p5, p2\n        pmax.f32 p1, p1, 1.0\n"
+      "        sadd.u32 s1, s1, 1\n        scmp.lt.u32 s3, s1, " + std::to_string(iters) + "\n        bnz s3, loop\n        halt\n";
+  const int block_plural = 2 + 8 * iters;
+  std::printf("\n%-34s %12s %16s %12s %8s\n", "whole program through the ACU", "ns/PE/instr", "PE-ops/s", "unfused ns", "speedup");
+  struct Prog { const char* name; const std::string* body; int plural; };
+  for (const Prog& pr : {Prog{"padd.i32 (straight line)", &add, n + 2}, Prog{"pmul.f32 (straight line)", &mul, n + 2},
+                         Prog{"basic block in a loop (f32)", &block, block_plural}}) {
+    double fused = whole_program(m, *pr.body, pr.plural, runs, true), plain = whole_program(m, *pr.body, pr.plural, runs, false);
+    std::printf("%-34s %12.3f %16.3g %12.3f %7.2fx\n", pr.name, fused, 1e9 / fused, plain, plain / fused);
+  }
   std::printf("\ntarget: at least 1e9 PE-operations per host second on one core for simple ALU operations\n");
   return 0;
 }
