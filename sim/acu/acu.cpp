@@ -17,11 +17,11 @@ using isa::Opcode;
 using isa::OperandKind;
 
 namespace {
-// Whether a waiting batch may stay pending across this instruction (see keeps_batch_). BANY and
-// BNONE read only the active count, which a batch never changes (enable instructions are not in
-// batches); a phase marker does not keep it, so that each phase's host time holds its own work.
+// Whether a waiting batch may stay pending across this instruction (see keeps_batch_): lane-local
+// plural work joins it; BANY and BNONE read only the active count (settles_ runs a batch that
+// changes it); a phase marker does not keep it, so that each phase's host time holds its own work.
 bool keeps_batch(const Instr& in) {
-  if (PeArrayCore::lane_local(in)) return true;
+  if (PeArrayCore::lane_local(in) || PeArrayCore::enable_lane_local(in)) return true;
   switch (isa::op_info(in.op).format) {
     case Format::S_BIN: case Format::S_UN: case Format::S_CMP: case Format::S_SEL: case Format::S_CVT:
     case Format::S_ID: case Format::S_LD: case Format::S_ST: case Format::BR: case Format::BRC:
@@ -56,6 +56,7 @@ AcuCore::AcuCore(const MachineModel& m, const isa::Program& prog, DpuUnits& unit
   cls_.resize(n);
   plural_.resize(n);
   keeps_batch_.resize(n);
+  settles_.resize(n);
   for (size_t pc = 0; pc < n; ++pc) {
     const Instr& in = prog.code[pc];
     for (const isa::RegisterUse& r : isa::registers_of(in)) {
@@ -78,6 +79,9 @@ AcuCore::AcuCore(const MachineModel& m, const isa::Program& prog, DpuUnits& unit
     cls_[pc] = uint8_t(info.cost);
     plural_[pc] = fmt.unit == isa::Unit::Pe;
     keeps_batch_[pc] = keeps_batch(in);
+    settles_[pc] = in.op == Opcode::BANY || in.op == Opcode::BNONE || info.format == Format::P_LD || info.format == Format::P_ST ||
+                   info.format == Format::P_LDX || info.format == Format::P_STX ||
+                   (fmt.unit == isa::Unit::Pe && (info.sem == isa::Sem::Div || info.sem == isa::Sem::Rem));
   }
   pc_ = prog.entry;
   counts_.emplace_back(n, 0);
@@ -91,14 +95,28 @@ AcuCore::AcuCore(const MachineModel& m, const isa::Program& prog, DpuUnits& unit
 
 void AcuCore::flush_pending() {
   if (pending_.empty()) return;
-  units_.plural_batch(pending_.data(), pending_.size());
+  units_.plural_batch(pending_.data(), pending_.size(), pending_enables_ > 0);
   pending_.clear();
+  for (const DeferredActive& d : deferred_) {
+    PhaseStats& p = stats_.phase(d.phase);
+    const uint32_t active = enable_active_[d.enable];
+    p.active_pe_sum += active;
+    p.active_pe_cycle_sum += double(active) * double(d.busy_cycles);
+  }
+  deferred_.clear();
+  std::fill(enable_active_.begin(), enable_active_.begin() + pending_enables_, 0u);
+  pending_enables_ = 0;
 }
 
 // A lane-local plural instruction joins the batch, decoded with the singular values it reads
 // now; one that could fault on some PE first runs the batch and checks the PE state (throwing the
 // fault an unfused run would) before it joins.
 void AcuCore::issue_plural(const Instr& in) {
+  if (fuse_ && PeArrayCore::enable_lane_local(in)) {
+    pending_.push_back(units_.pe_state().decode_enable(in, &enable_active_[pending_enables_]));
+    ++pending_enables_;
+    return;
+  }
   if (!fuse_ || !PeArrayCore::lane_local(in)) {
     flush_pending();
     units_.plural(in, sregs_.data());
@@ -110,7 +128,6 @@ void AcuCore::issue_plural(const Instr& in) {
     if (!pe.check(in, sregs_.data())) return;  // nothing enabled: nothing to do
   }
   pending_.push_back(pe.decode(in, sregs_.data()));
-  if (pending_.size() >= kMaxBatch) flush_pending();
 }
 
 // The schedule's say on one executed instruction, and the stream kept for re-timing.
@@ -297,10 +314,16 @@ void AcuCore::singular(const Instr& in) {
 
 AcuStep AcuCore::execute(const Instr& in) {
   const uint32_t pc = pc_;
-  if (!keeps_batch_[pc]) flush_pending();
+  // Every flush an instruction needs happens here, before its active count is taken (the
+  // batch full, the state read, the active set read): a deferred count never meets one.
+  if (!pending_.empty() && (!keeps_batch_[pc] || pending_.size() >= kMaxBatch || (pending_enables_ && settles_[pc])))
+    flush_pending();
   uint32_t next = pc + 1;
   const bool plural = plural_[pc];
-  uint32_t active_before = plural ? units_.active_count() : 0;
+  // After an enable instruction in the batch the active count is known only once it has run.
+  const bool active_deferred = plural && pending_enables_ > 0;
+  const uint32_t active_enable = pending_enables_ - 1;
+  uint32_t active_before = plural && !active_deferred ? units_.active_count() : 0;
   const isa::FormatInfo& fmt = isa::format_of(in.op);
   PhaseStats* ph = &stats_.phase(phase_);
   uint32_t phase_at_issue = phase_;
@@ -421,8 +444,12 @@ AcuStep AcuCore::execute(const Instr& in) {
   if (plural) {
     ++p.plural_instructions;
     p.plural_cycles += cycles;
-    p.active_pe_sum += active_before;
-    p.active_pe_cycle_sum += double(active_before) * double(when.end - when.start);
+    if (active_deferred) {
+      deferred_.push_back({phase_at_issue, active_enable, when.end - when.start});
+    } else {
+      p.active_pe_sum += active_before;
+      p.active_pe_cycle_sum += double(active_before) * double(when.end - when.start);
+    }
     p.plural_busy_cycles += when.end - when.start;
     stats_.host.pe_operations += m_.npe();
   }

@@ -3,6 +3,7 @@
 // Plain C++; the Acu SystemC module runs it one instruction per event.
 #pragma once
 
+#include <array>
 #include <chrono>
 #include <cstdint>
 #include <functional>
@@ -29,7 +30,7 @@ class DpuUnits {
   virtual ~DpuUnits() = default;
   virtual void plural(const isa::Instr& in, const uint32_t* s) = 0;
   // Decoded lane-local instructions, run tile by tile (PeArrayCore::run_batch).
-  virtual void plural_batch(const PeOp* ops, size_t count) = 0;
+  virtual void plural_batch(const PeOp* ops, size_t count, bool enables) = 0;
   virtual uint64_t reduce(const isa::Instr& in) = 0;
   virtual bool any_active() = 0;
   virtual bool any_flag(unsigned f) = 0;
@@ -114,9 +115,23 @@ class AcuCore {
   // batch need not run before it.
   std::vector<uint8_t> keeps_batch_;
   bool fuse_ = true;
+  // settles_: the instruction reads the active set at issue (bany, bnone, a memory access's
+  // requesting PEs) or may run the batch to check its operands (a division, an indirect
+  // access), so a batch that changes the enable bits runs before it.
+  std::vector<uint8_t> settles_;
   std::vector<PeOp> pending_;
   // A batch this long runs: its ops stay in L1 beside a tile's arrays.
   static constexpr size_t kMaxBatch = 64;
+  // Enable instructions in the batch: each one's active count, known once the batch has run.
+  // Until then the plural instructions after the first of them wait for their active-PE
+  // statistics in deferred_, in program order (the sums are floating point).
+  uint32_t pending_enables_ = 0;
+  std::array<uint32_t, kMaxBatch> enable_active_{};
+  struct DeferredActive {
+    uint32_t phase, enable;  // the phase it counts in; the enable instruction whose count it takes
+    uint64_t busy_cycles;
+  };
+  std::vector<DeferredActive> deferred_;
   DpuTiming timing_;
   TimingTrace* timing_trace_ = nullptr;  // the run's stream, for re-timing (stats_.timing_trace)
 

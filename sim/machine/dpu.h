@@ -22,7 +22,7 @@ class DirectUnits : public DpuUnits {
  public:
   explicit DirectUnits(DpuCores& c) : c_(c) {}
   void plural(const isa::Instr& in, const uint32_t* s) override { c_.pe.execute(in, s); }
-  void plural_batch(const PeOp* ops, size_t count) override { c_.pe.run_batch(ops, count); }
+  void plural_batch(const PeOp* ops, size_t count, bool enables) override { c_.pe.run_batch(ops, count, enables); }
   uint64_t reduce(const isa::Instr& in) override { return c_.pe.reduce(in); }
   bool any_active() override { return c_.pe.active_count() > 0; }
   bool any_flag(unsigned f) override { return c_.pe.any_flag(f); }

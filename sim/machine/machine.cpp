@@ -48,6 +48,8 @@ Acu::Acu(sc_core::sc_module_name name, const MachineModel& m, const isa::Program
 
 void Acu::enable_vcd(sc_core::sc_trace_file* tf) {
   vcd_ = true;
+  // The signals show the active count before every instruction: no batch may hold it back.
+  core_->set_fusion(false);
   sc_core::sc_trace(tf, pc_sig_, "acu.pc");
   sc_core::sc_trace(tf, active_sig_, "pe.active_pes");
   sc_core::sc_trace(tf, phase_sig_, "acu.phase");

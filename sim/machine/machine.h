@@ -42,7 +42,7 @@ class UnitTimeline : public sc_core::sc_module {
 
 struct PluralIf : virtual sc_core::sc_interface {
   virtual void plural(const isa::Instr& in, const uint32_t* s) = 0;
-  virtual void plural_batch(const PeOp* ops, size_t count) = 0;
+  virtual void plural_batch(const PeOp* ops, size_t count, bool enables) = 0;
   virtual uint64_t reduce(const isa::Instr& in) = 0;
   virtual bool any_active() = 0;
   virtual bool any_flag(unsigned f) = 0;
@@ -62,7 +62,7 @@ class PeArray : public sc_core::sc_module, public PluralIf {
       : sc_module(name), timeline("alu", period), core_(core) {}
   UnitTimeline timeline;  // the PE ALU with the X-net and scan network
   void plural(const isa::Instr& in, const uint32_t* s) override { core_.execute(in, s); }
-  void plural_batch(const PeOp* ops, size_t count) override { core_.run_batch(ops, count); }
+  void plural_batch(const PeOp* ops, size_t count, bool enables) override { core_.run_batch(ops, count, enables); }
   uint64_t reduce(const isa::Instr& in) override { return core_.reduce(in); }
   bool any_active() override { return core_.active_count() > 0; }
   bool any_flag(unsigned f) override { return core_.any_flag(f); }
@@ -130,7 +130,7 @@ class Acu : public sc_core::sc_module, public DpuUnits, public UnitSchedule {
   std::exception_ptr error;
 
   void plural(const isa::Instr& in, const uint32_t* s) override { pe_port->plural(in, s); }
-  void plural_batch(const PeOp* ops, size_t count) override { pe_port->plural_batch(ops, count); }
+  void plural_batch(const PeOp* ops, size_t count, bool enables) override { pe_port->plural_batch(ops, count, enables); }
   uint64_t reduce(const isa::Instr& in) override { return pe_port->reduce(in); }
   bool any_active() override { return pe_port->any_active(); }
   bool any_flag(unsigned f) override { return pe_port->any_flag(f); }

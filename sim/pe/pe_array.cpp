@@ -389,20 +389,38 @@ void k_copy2(const PeOp& o, uint32_t b, uint32_t n) {
   masked_write(o.d0 + b, o.en + b, n, [&](uint32_t i) { return m0[i]; });
   masked_write(o.d1 + b, o.en + b, n, [&](uint32_t i) { return m1[i]; });
 }
+// 8- and 16-bit accesses: the width and the extension fixed per kernel, so that the loop
+// holds no per-PE choice (lane_read and extend, spelt out).
+template <unsigned Bytes, bool Signed>
 void k_ld_narrow(const PeOp& o, uint32_t b, uint32_t n) {
   const uint32_t* m0 = o.a0 + b;
-  const DataType t = DataType(o.t);
-  const uint32_t off = o.u, bytes = o.v;
-  masked_write(o.d0 + b, o.en + b, n, [&](uint32_t i) { return extend(t, lane_read(m0[i], off, bytes)); });
+  const uint32_t shift = 8 * o.u;
+  masked_write(o.d0 + b, o.en + b, n, [&](uint32_t i) {
+    uint32_t v = (m0[i] >> shift) & (Bytes == 1 ? 0xffu : 0xffffu);
+    if constexpr (Signed) return Bytes == 1 ? uint32_t(int32_t(int8_t(v))) : uint32_t(int32_t(int16_t(v)));
+    else return v;
+  });
 }
+template <unsigned Bytes>
 void k_st_lane(const PeOp& o, uint32_t b, uint32_t n) {
   uint32_t* m0 = o.d0 + b;
   const uint32_t* r0 = o.a0 + b;
-  const uint32_t off = o.u, bytes = o.v;
-  masked_write(m0, o.en + b, n, [&](uint32_t i) { return lane_write(m0[i], off, bytes, r0[i]); });
+  const uint32_t off = o.u;
+  masked_write(m0, o.en + b, n, [&](uint32_t i) { return lane_write(m0[i], off, Bytes, r0[i]); });
 }
 
 // Indirect: b0 the per-PE index, x the singular base, mem the PE memory (stride u words apart).
+void k_ldx32(const PeOp& o, uint32_t b, uint32_t n) {
+  const uint32_t* idx = o.b0 + b;
+  const uint8_t* en = o.en + b;
+  const uint32_t* mem = o.mem + b;
+  const uint32_t base = uint32_t(o.x), stride = o.u;
+  // Disabled PEs may hold any index; read a safe word for them and discard it.
+  masked_write(o.d0 + b, en, n, [&](uint32_t i) {
+    uint32_t a = en[i] ? idx[i] + base : 0;
+    return mem[size_t(a / 4) * stride + i];
+  });
+}
 void k_ldx(const PeOp& o, uint32_t b, uint32_t n) {
   const uint32_t* idx = o.b0 + b;
   const uint8_t* en = o.en + b;
@@ -468,6 +486,50 @@ void k_fset(const PeOp& o, uint32_t b, uint32_t n) {
 void k_pflag(const PeOp& o, uint32_t b, uint32_t n) {
   const uint8_t* fa = o.fa + b;
   masked_write(o.d0 + b, o.en + b, n, [&](uint32_t i) { return uint32_t(fa[i]); });
+}
+
+// Enable instructions over a tile, each adding the tile's active PEs after it to *o.active.
+inline void count_active(const PeOp& o, const uint8_t* en, uint32_t n) {
+  uint32_t c = 0;
+  for (uint32_t i = 0; i < n; ++i) c += en[i];
+  *o.active += c;
+}
+template <bool Cond>
+void k_en_push(const PeOp& o, uint32_t b, uint32_t n) {  // enpush [f]
+  uint8_t* en = o.enw + b;
+  uint8_t* saved = o.saved + b;
+  std::memcpy(saved, en, n);
+  if constexpr (Cond) {
+    const uint8_t* f = o.fa + b;
+    std::memcpy(o.cond + b, f, n);
+#pragma GCC ivdep
+    for (uint32_t i = 0; i < n; ++i) en[i] &= f[i];
+  }
+  count_active(o, en, n);
+}
+void k_en_all(const PeOp& o, uint32_t b, uint32_t n) {  // enall
+  std::memcpy(o.saved + b, o.enw + b, n);
+  std::memset(o.enw + b, 1, n);
+  *o.active += n;
+}
+void k_en_else(const PeOp& o, uint32_t b, uint32_t n) {
+  uint8_t* en = o.enw + b;
+  const uint8_t* saved = o.saved + b;
+  const uint8_t* cond = o.cond + b;
+#pragma GCC ivdep
+  for (uint32_t i = 0; i < n; ++i) en[i] = saved[i] & (cond[i] ^ 1);
+  count_active(o, en, n);
+}
+void k_en_pop(const PeOp& o, uint32_t b, uint32_t n) {
+  std::memcpy(o.enw + b, o.saved + b, n);
+  count_active(o, o.enw + b, n);
+}
+void k_en_and(const PeOp& o, uint32_t b, uint32_t n) {
+  uint8_t* en = o.enw + b;
+  const uint8_t* f = o.fa + b;
+#pragma GCC ivdep
+  for (uint32_t i = 0; i < n; ++i) en[i] &= f[i];
+  count_active(o, en, n);
 }
 
 // The raw bits of a singular operand (register pair or immediate) as type T holds them.
@@ -674,12 +736,16 @@ PeOp PeArrayCore::decode(const Instr& in, const uint32_t* s) {
         o.d0 = reg(in.a);
         o.a0 = mem_words(w);
         if (bytes == 8) { o.d1 = reg(in.a + 1); o.a1 = mem_words(w + 1); o.run = &k_copy2; }
-        else o.run = bytes == 4 ? &k_copy : &k_ld_narrow;
+        else if (bytes == 4) o.run = &k_copy;
+        else if (in.t == DataType::I8) o.run = &k_ld_narrow<1, true>;
+        else if (in.t == DataType::U8) o.run = &k_ld_narrow<1, false>;
+        else if (in.t == DataType::I16) o.run = &k_ld_narrow<2, true>;
+        else o.run = &k_ld_narrow<2, false>;
       } else {
         o.d0 = mem_words(w);
         o.a0 = reg(in.a);
         if (bytes == 8) { o.d1 = mem_words(w + 1); o.a1 = reg(in.a + 1); o.run = &k_copy2; }
-        else o.run = &k_st_lane;
+        else o.run = bytes == 4 ? &k_copy : bytes == 2 ? &k_st_lane<2> : &k_st_lane<1>;
       }
       return o;
     }
@@ -697,7 +763,7 @@ PeOp PeArrayCore::decode(const Instr& in, const uint32_t* s) {
       if (info.format == Format::P_LDX) {
         o.d0 = reg(in.a);
         if (bytes == 8) { o.d1 = reg(in.a + 1); o.run = &k_ldx64; }
-        else o.run = &k_ldx;
+        else o.run = bytes == 4 ? &k_ldx32 : &k_ldx;
       } else {
         o.a0 = reg(in.a);
         if (bytes == 8) o.a1 = reg(in.a + 1);
@@ -738,12 +804,87 @@ PeOp PeArrayCore::decode(const Instr& in, const uint32_t* s) {
   }
 }
 
-void PeArrayCore::run_batch(const PeOp* ops, size_t count) {
-  if (count == 1) { ops[0].run(ops[0], 0, npe_); return; }
-  for (uint32_t b = 0; b < npe_; b += tile_) {
-    const uint32_t len = std::min(tile_, npe_ - b);
-    for (size_t k = 0; k < count; ++k) ops[k].run(ops[k], b, len);
+void PeArrayCore::run_batch(const PeOp* ops, size_t count, bool enables) {
+  if (count == 1) ops[0].run(ops[0], 0, npe_);
+  else
+    for (uint32_t b = 0; b < npe_; b += tile_) {
+      const uint32_t len = std::min(tile_, npe_ - b);
+      for (size_t k = 0; k < count; ++k) ops[k].run(ops[k], b, len);
+    }
+  if (enables) recount_active();
+}
+
+bool PeArrayCore::enable_lane_local(const Instr& in) {
+  switch (in.op) {
+    case Opcode::ENPUSH: case Opcode::ENELSE: case Opcode::ENPOP: case Opcode::ENAND: case Opcode::ENALL:
+      return true;
+    default:
+      return false;  // enclr writes as many saved entries as it names
   }
+}
+
+PeOp PeArrayCore::decode_enable(const Instr& in, uint32_t* active) {
+  PeOp o;
+  o.enw = enable_.get();
+  o.en = o.enw;
+  o.active = active;
+  switch (in.op) {
+    case Opcode::ENPUSH: {
+      StackEntry& e = push_entry();
+      o.saved = e.saved.data();
+      if (in.b != isa::kNoReg) {
+        e.cond.resize(npe_);
+        e.has_cond = true;
+        o.cond = e.cond.data();
+        o.fa = flag(in.b);
+        o.run = &k_en_push<true>;
+      } else {
+        o.run = &k_en_push<false>;
+      }
+      return o;
+    }
+    case Opcode::ENELSE: {
+      if (stack_.empty()) throw MachineFault("enelse with an empty enable stack");
+      StackEntry& e = stack_.back();
+      if (!e.has_cond) throw MachineFault("enelse on an enable-stack entry pushed without a condition");
+      o.saved = e.saved.data();
+      o.cond = e.cond.data();
+      o.run = &k_en_else;
+      return o;
+    }
+    case Opcode::ENPOP: {
+      if (stack_.empty()) throw MachineFault("enpop with an empty enable stack");
+      // The entry's masks move to the spares with their buffers: a later push in the same batch
+      // that takes them writes each PE's byte after this pop has read it (tile order is program
+      // order for each PE).
+      o.saved = stack_.back().saved.data();
+      spare_.push_back(std::move(stack_.back()));
+      stack_.pop_back();
+      o.run = &k_en_pop;
+      return o;
+    }
+    case Opcode::ENAND:
+      o.fa = flag(in.b);
+      o.run = &k_en_and;
+      return o;
+    case Opcode::ENALL:
+      o.saved = push_entry().saved.data();
+      o.run = &k_en_all;
+      return o;
+    default:
+      throw MachineFault("not an enable instruction fused execution takes");
+  }
+}
+
+PeArrayCore::StackEntry& PeArrayCore::push_entry() {
+  if (stack_.size() >= max_depth_)
+    throw MachineFault("enable stack overflow: plural control flow nests deeper than pe.enable_stack_depth = " + std::to_string(max_depth_));
+  if (!spare_.empty()) { stack_.push_back(std::move(spare_.back())); spare_.pop_back(); }
+  else stack_.emplace_back();
+  StackEntry& e = stack_.back();
+  e.saved.resize(npe_);
+  e.has_cond = false;
+  return e;
 }
 
 void PeArrayCore::execute(const Instr& in, const uint32_t* s) {
@@ -830,13 +971,8 @@ void PeArrayCore::enable_op(const Instr& in) {
   // By value: were en and n captured by reference, every byte store in the loops below could alias
   // them, and the compiler would reload both per PE instead of vectorising.
   auto push = [this, en, n]() -> StackEntry& {
-    if (stack_.size() >= max_depth_)
-      throw MachineFault("enable stack overflow: plural control flow nests deeper than pe.enable_stack_depth = " + std::to_string(max_depth_));
-    if (!spare_.empty()) { stack_.push_back(std::move(spare_.back())); spare_.pop_back(); }
-    else stack_.emplace_back();
-    StackEntry& e = stack_.back();
-    e.saved.assign(en, en + n);
-    e.has_cond = false;
+    StackEntry& e = push_entry();
+    std::memcpy(e.saved.data(), en, n);
     return e;
   };
   switch (in.op) {

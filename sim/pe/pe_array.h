@@ -54,6 +54,13 @@ struct PeOp {
   uint64_t x = 0;  // a singular operand's raw bits, a constant result, or an indirect base
   uint32_t u = 0, v = 0;  // a conversion's mode, nxproc, a byte offset or stride; access bytes
   uint8_t t = 0;          // a narrow load's type
+  // Enable instructions: the enable bits written, the stack entry's saved bits and condition
+  // (resolved at issue, where the stack's depth is decided), and where each tile adds the count
+  // of PEs it leaves active (the active count after the instruction, for the statistics).
+  uint8_t* enw = nullptr;
+  uint8_t* saved = nullptr;
+  uint8_t* cond = nullptr;
+  uint32_t* active = nullptr;
 };
 
 class PeArrayCore {
@@ -93,8 +100,14 @@ class PeArrayCore {
   // Throws the PeFault execute() would; false when the instruction would do nothing at all.
   bool check(const isa::Instr& in, const uint32_t* s) const;
   PeOp decode(const isa::Instr& in, const uint32_t* s);
+  // Enable instructions but enclr: the stack's push or pop happens here, with the faults
+  // execute() would throw (overflow, an empty stack); the kernel moves the bits. `active` gets the
+  // active count after it, once the batch has run.
+  static bool enable_lane_local(const isa::Instr& in);
+  PeOp decode_enable(const isa::Instr& in, uint32_t* active);
   // Runs the ops in order, each tile of tile() PEs through all of them before the next tile.
-  void run_batch(const PeOp* ops, size_t count);
+  // `enables`: the batch holds enable instructions (the active count is counted again after).
+  void run_batch(const PeOp* ops, size_t count, bool enables = false);
   uint32_t tile() const { return tile_; }
   void set_tile(uint32_t pes) { tile_ = std::max<uint32_t>(64, pes / 64 * 64); }
   // Reductions and global OR return their singular result as raw 64 bits.
@@ -126,6 +139,8 @@ class PeArrayCore {
 
  private:
   void enable_op(const isa::Instr& in);
+  struct StackEntry;
+  StackEntry& push_entry();  // checks the depth; the entry's masks sized, not yet written
   void scan(const isa::Instr& in);
 
   uint32_t nx_, ny_, npe_, stride_, nregs_, nflags_, mem_bytes_, max_depth_;

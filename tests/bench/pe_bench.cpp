@@ -126,10 +126,18 @@ int main(int argc, char** argv) {
       "        psub.f32 p1, p5, p2\n        pmax.f32 p1, p1, 1.0\n"
       "        sadd.u32 s1, s1, 1\n        scmp.lt.u32 s3, s1, " + std::to_string(iters) + "\n        bnz s3, loop\n        halt\n";
   const int block_plural = 2 + 8 * iters;
+  // Plural if/else in a loop (enpush, enelse, enpop around short bodies), as MPL compiles it.
+  std::string branches =
+      "        pid p0, iproc\n        pcvt.f32.u32 p1, p0\n        smov.u32 s1, 0\n"
+      "loop:   pcmp.lt.f32 f1, p1, 8000.0\n        enpush f1\n        pmul.f32 p2, p1, 0.5\n        padd.f32 p1, p2, p1\n"
+      "        enelse\n        psub.f32 p1, p1, 7000.0\n        enpop\n        pmax.f32 p1, p1, 1.0\n"
+      "        sadd.u32 s1, s1, 1\n        scmp.lt.u32 s3, s1, " + std::to_string(iters) + "\n        bnz s3, loop\n        halt\n";
+  const int branches_plural = 2 + 8 * iters;
   std::printf("\n%-34s %12s %16s %12s %8s\n", "whole program through the ACU", "ns/PE/instr", "PE-ops/s", "unfused ns", "speedup");
   struct Prog { const char* name; const std::string* body; int plural; };
   for (const Prog& pr : {Prog{"padd.i32 (straight line)", &add, n + 2}, Prog{"pmul.f32 (straight line)", &mul, n + 2},
-                         Prog{"basic block in a loop (f32)", &block, block_plural}}) {
+                         Prog{"basic block in a loop (f32)", &block, block_plural},
+                         Prog{"plural if/else in a loop (f32)", &branches, branches_plural}}) {
     double fused = whole_program(m, *pr.body, pr.plural, runs, true), plain = whole_program(m, *pr.body, pr.plural, runs, false);
     std::printf("%-34s %12.3f %16.3g %12.3f %7.2fx\n", pr.name, fused, 1e9 / fused, plain, plain / fused);
   }

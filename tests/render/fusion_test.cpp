@@ -77,7 +77,14 @@ Outcome run_program(const MachineModel& m, const isa::Program& p, bool fuse, Fid
 void expect_same(const Outcome& fused, const Outcome& plain, const std::string& what) {
   EXPECT_EQ(fused.error, plain.error) << what;
   EXPECT_EQ(fused.console, plain.console) << what;
-  EXPECT_EQ(fused.stats, plain.stats) << what;
+  if (fused.stats != plain.stats) {
+    // The first line that differs, not two pages of JSON.
+    std::istringstream a(fused.stats), b(plain.stats);
+    std::string la, lb;
+    int line = 0;
+    while (std::getline(a, la) && std::getline(b, lb) && la == lb) ++line;
+    ADD_FAILURE() << what << ": stats differ at line " << line + 1 << ": fused '" << la << "', unfused '" << lb << "'";
+  }
   EXPECT_EQ(fused.active, plain.active) << what;
   EXPECT_EQ(fused.depth, plain.depth) << what;
   EXPECT_TRUE(fused.acu_state == plain.acu_state) << what << ": ACU state differs";
