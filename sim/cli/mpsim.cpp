@@ -211,12 +211,15 @@ int cmd_recost(int argc, char** argv) {
   po::options_description desc("options");
   desc.add_options()("help,h", "this help")("stats", po::value<std::string>(), "a --stats JSON of a run")
       ("machine,m", po::value<std::string>(), "machine model (default: the run's)")
-      ("set", po::value<std::vector<std::string>>()->composing(), "override a model key (repeatable)");
+      ("set", po::value<std::vector<std::string>>()->composing(), "override a model key (repeatable)")
+      ("max-instructions", po::value<std::string>()->default_value(std::to_string(cli::kDefaultMaxInstructions)),
+       "refuse a run that executed more instructions than this, as `run` stops one (0: no limit)");
   po::positional_options_description pos;
   pos.add("stats", 1);
   po::variables_map vm = parse(argc, argv, desc, pos);
   if (help_requested(vm, desc, "usage: mpsim recost STATS.json [--machine M] [--set k=v]...\n\nPrints the run's cycles per phase under another cost model, from its saved counts,\nwithout simulating it again.")) return 0;
   if (!vm.count("stats")) throw UserError("mpsim recost: error: no stats file given");
+  const uint64_t max_instructions = cli::count_option(vm, "max-instructions");
   std::string path = vm["stats"].as<std::string>();
   // 1 GB: a hundred times the stats of the longest paper frame.
   std::vector<unsigned char> text = read_file_bounded(path, uint64_t{1} << 30, "stats file");
@@ -236,7 +239,7 @@ int cmd_recost(int argc, char** argv) {
     std::fprintf(stderr, "%s: warning: the run was on %s; re-costing it on %s\n", path.c_str(), run_machine.c_str(), m.name.c_str());
   Recosted r;
   try {
-    r = recost(j, m);
+    r = recost(j, m, max_instructions);
   } catch (const UserError& e) {
     throw UserError(path + ": " + e.what());
   }

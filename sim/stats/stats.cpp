@@ -248,7 +248,7 @@ class StatsSchema {
 
 void validate_stats(const json& stats) { StatsSchema(stats).check(); }
 
-Recosted recost(const json& stats, const MachineModel& m) {
+Recosted recost(const json& stats, const MachineModel& m, uint64_t max_instructions) {
   validate_stats(stats);
   if (stats.contains("timing_trace_dropped"))
     throw UserError("error: the run kept no timing trace (" + stats["timing_trace_dropped"].dump() + "): it cannot be re-costed");
@@ -263,7 +263,10 @@ Recosted recost(const json& stats, const MachineModel& m) {
                     "'s serve " + std::to_string(CostModel(m).pes_per_path()) + ": a run re-costs on its own memory geometry only");
   if (!stats.contains("timing_trace"))
     throw UserError("error: the stats hold no timing trace (a run at functional fidelity has no timing to re-cost)");
-  TimingTrace trace = TimingTrace::decode(stats.at("timing_trace").get<std::string>());
+  TimingTrace trace = TimingTrace::decode(stats.at("timing_trace").get<std::string>(), max_instructions);
+  if (trace.instructions() != stats.at("instructions").get<uint64_t>())
+    throw UserError("error: the timing trace holds " + std::to_string(trace.instructions()) + " instructions; the stats say the run executed " +
+                    std::to_string(stats.at("instructions").get<uint64_t>()));
   isa::Program prog;
   prog.code = trace.code();
   DpuTiming timing(m, prog);

@@ -115,7 +115,7 @@ struct Recosted {
   std::map<std::string, uint64_t> phase_cycles;
   uint64_t total_cycles = 0;
 };
-Recosted recost(const nlohmann::json& stats, const MachineModel& m);
+Recosted recost(const nlohmann::json& stats, const MachineModel& m, uint64_t max_instructions = 0);
 // Throws UserError naming the key when a stats document does not fit the schema recost reads.
 void validate_stats(const nlohmann::json& stats);
 

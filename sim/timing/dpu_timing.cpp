@@ -399,7 +399,7 @@ std::string TimingTrace::encode() const {
   return base64(packed);
 }
 
-TimingTrace TimingTrace::decode(const std::string& text) {
+TimingTrace TimingTrace::decode(const std::string& text, uint64_t max_instructions) {
   std::vector<uint8_t> packed = unbase64(text);
   if (packed.size() < 8) throw UserError("error: the timing trace is truncated");
   uint64_t raw_size = 0;
@@ -458,6 +458,9 @@ TimingTrace TimingTrace::decode(const std::string& text) {
     }
   }
   if (executed != t.count_) throw UserError("error: the timing trace is corrupt (instruction count)");
+  if (max_instructions && executed > max_instructions)
+    throw UserError("error: the run executed " + std::to_string(executed) + " instructions, more than --max-instructions (" +
+                    std::to_string(max_instructions) + "): give a larger limit, or 0 for none, to re-time it");
   uint64_t nvalues = rd.varint();
   if (nvalues > raw.size() - rd.i) throw UserError("error: the timing trace is corrupt (values)");
   need += nvalues * sizeof(uint64_t);

@@ -203,9 +203,11 @@ class TimingTrace {
     next_pc_ = pc + 1;
     if (records_value(code_[pc])) values_.push_back(value);
   }
-  // A compact text form (deflated, base64) for the stats JSON, and back (throws UserError).
+  // A compact text form (deflated, base64) for the stats JSON, and back (throws UserError). A
+  // trace of more than max_instructions executed instructions (0: no limit) is refused before
+  // anything walks it: a few MB of deflated runs can claim billions, which re-timing would replay.
   std::string encode() const;
-  static TimingTrace decode(const std::string& text);
+  static TimingTrace decode(const std::string& text, uint64_t max_instructions = 0);
 
   const std::vector<isa::Instr>& code() const { return code_; }
   const std::vector<std::string>& strings() const { return strings_; }  // phase names among them

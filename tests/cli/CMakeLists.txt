@@ -144,6 +144,14 @@ foreach(case "missing_phases|del j['phases']|key 'phases': missing"
            sh -c "python3 ${CMAKE_CURRENT_SOURCE_DIR}/edit_json.py ${OUT}/perm.json ${H}/recost_${name}.json \"${edit}\" && ${MPSIM} recost ${H}/recost_${name}.json")
   set_tests_properties(cli.hostile.recost_${name} PROPERTIES DEPENDS cli.stats)
 endforeach()
+# A trace of a few KB may claim billions of instructions (deflated repetition): refused by the
+# limit before anything replays it, and a trace that disagrees with the stats' count is refused.
+cli_test(hostile.recost_replay_bomb 1 "recost_replay_bomb.json: error: the run executed 140000000 instructions, more than --max-instructions (100000000)"
+         sh -c "${MPSIM} run ${EX}/reduce.s --machine mp1-4k --stats ${H}/recost_reduce.json > /dev/null && python3 ${CMAKE_CURRENT_SOURCE_DIR}/repeat_trace.py ${H}/recost_reduce.json ${H}/recost_replay_bomb.json 10000000 && ${MPSIM} recost ${H}/recost_replay_bomb.json")
+cli_test(hostile.recost_trace_count 1 "recost_trace_count.json: error: the timing trace holds 28 instructions; the stats say the run executed 14"
+         sh -c "${MPSIM} run ${EX}/reduce.s --machine mp1-4k --stats ${H}/recost_reduce2.json > /dev/null && python3 ${CMAKE_CURRENT_SOURCE_DIR}/repeat_trace.py ${H}/recost_reduce2.json ${H}/recost_trace_count.json 2 && ${MPSIM} recost ${H}/recost_trace_count.json")
+cli_test(hostile.recost_limit 1 "error: the run executed 14 instructions, more than --max-instructions (10)"
+         sh -c "${MPSIM} run ${EX}/reduce.s --machine mp1-4k --stats ${H}/recost_reduce3.json > /dev/null && ${MPSIM} recost ${H}/recost_reduce3.json --max-instructions 10")
 cli_test(hostile.recost_not_json 1 "not_json.json: error: not JSON" sh -c "echo '{' > ${H}/not_json.json && ${MPSIM} recost ${H}/not_json.json")
 cli_test(hostile.recost_other_machine 1 "warning: the run was on mp1-4k; re-costing it on mp1-16k|||a run re-costs on a model of its own grid only" ${MPSIM} recost ${OUT}/perm.json --machine mp1-16k)
 set_tests_properties(cli.hostile.recost_other_machine PROPERTIES DEPENDS cli.stats)
