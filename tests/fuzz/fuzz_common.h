@@ -7,6 +7,10 @@
 // and aborts, so that libFuzzer keeps the input and the replay test fails.
 #pragma once
 
+#include <signal.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -65,22 +69,35 @@ bool refuses_or_runs(const char* target, F&& f) {
 }
 
 // A directory of this process's own, removed at exit. What the fuzzer writes goes here and
-// nowhere else.
+// nowhere else. A finding aborts, and libFuzzer ends without exit handlers, so the directories
+// of processes that are gone are removed when the next one starts (the name holds the pid).
 inline const std::filesystem::path& private_dir() {
-  static const std::filesystem::path dir = [] {
+  namespace fs = std::filesystem;
+  struct Dir {
+    fs::path path;
+    ~Dir() {
+      std::error_code ec;
+      fs::remove_all(path, ec);
+    }
+  };
+  static const Dir dir = [] {
     const char* tmp = std::getenv("TMPDIR");
-    std::string pattern = std::string(tmp && *tmp ? tmp : "/tmp") + "/mpsim-fuzz-XXXXXX";
+    const fs::path base = tmp && *tmp ? tmp : "/tmp";
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(base, ec)) {
+      std::string name = e.path().filename().string();
+      if (name.rfind("mpsim-fuzz-", 0) != 0) continue;
+      long pid = std::strtol(name.c_str() + 11, nullptr, 10);
+      if (pid > 0 && kill(pid_t(pid), 0) != 0 && errno == ESRCH) fs::remove_all(e.path(), ec);
+    }
+    std::string pattern = (base / ("mpsim-fuzz-" + std::to_string(getpid()) + "-XXXXXX")).string();
     if (!mkdtemp(pattern.data())) {
       std::perror("mpsim fuzz: mkdtemp");
       std::abort();
     }
-    std::atexit([] {
-      std::error_code ec;
-      std::filesystem::remove_all(private_dir(), ec);
-    });
-    return std::filesystem::path(pattern);
+    return Dir{pattern};
   }();
-  return dir;
+  return dir.path;
 }
 
 inline void write_bytes(const std::filesystem::path& path, const void* data, size_t size) {
