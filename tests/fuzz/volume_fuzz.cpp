@@ -1,5 +1,5 @@
-// The volume loaders (programs/volren/frontend/volume.h). The first byte picks the loader and
-// the rest feeds it:
+// The volume loaders (programs/volren/frontend/volume.h). The first byte (modulo 3: '0', '1',
+// '2') picks the loader and the rest feeds it:
 //   0  a .den file: load_den and read_den_header must agree, and a loaded volume saves and
 //      loads back the same;
 //   1  a raw file: four more bytes give the dimensions (each -128..127, so that the sizes stay
@@ -7,8 +7,8 @@
 //      take exactly the files of the right size, and save_raw gives the same bytes back;
 //   2  a volume spec up to the first NUL byte (at most 256 bytes), the file it may read after it.
 //      `$` in the spec stands for this target's private directory, which holds the file as f
-//      (and, for slice patterns, f0 f1 f2, and f.den). probe_volume_spec must not read past the
-//      headers and must tell the shape load_volume_spec gives, which is loaded when it is small.
+//      (and, for slice patterns, f0 f1 f2, and f.den). What load_volume_spec gives must have the
+//      shape probe_volume_spec told; it is loaded when the probe says it is small.
 // A spec that could name a file outside the private directory is not run (a '/', "head", "..",
 // a name that exists relative to the working directory), so the target never reads real data.
 // Refusals are VolumeError or UserError; anything else is a finding.
