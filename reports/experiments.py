@@ -158,7 +158,7 @@ def prediction_points():
 
 
 # --- what the paper leaves open: each a renderer switch -------------------------
-# HOOK (renderer): option names and readings follow issue 5 and volren-host; a switch whose option
+# Option names and readings are `mpsim render`'s (programs/volren/driver); a switch whose option
 # `mpsim render --help` does not list is skipped with a note naming it.
 SWITCHES = [
     Switch("shear sequence", "sequence", ("nine-shear", "ulu"), default="nine-shear",

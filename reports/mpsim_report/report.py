@@ -14,7 +14,7 @@ from .analysis import OUTLIER_PERCENT
 from .measures import AREAS, RENDER_PHASES, timing_of
 from .paths import repo_relative, write_text_atomically
 
-# The issue's targets (issue 6, "Done when").
+# The accuracy targets the summary scores against (each printed beside its figure).
 TARGET_CELL_PERCENT = 10.0
 TARGET_MEAN_PERCENT = 5.0
 TARGET_CONGESTION_POINTS = 5.0

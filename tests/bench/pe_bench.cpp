@@ -1,5 +1,5 @@
 // Host speed of the PE array: nanoseconds per PE per plural instruction on a 16K machine, for
-// the simple ALU operations the issue names (32-bit integer add, float multiply) and a few
+// the simple ALU operations the speed targets name (32-bit integer add, float multiply) and a few
 // others, medians over repeated runs. Two views: the bare loop (PeArrayCore::execute) and a
 // whole program through the ACU (fetch, decode, dispatch, accounting included).
 #include <algorithm>

@@ -42,8 +42,8 @@ TEST(IsaTable, TypedFormatsHaveTypesAndUntypedHaveNone) {
   }
 }
 
-TEST(IsaTable, CoversWhatTheMachineIssueAsksFor) {
-  // A reminder list from issue 2: each of these must exist.
+TEST(IsaTable, CoversEveryInstructionGroup) {
+  // The machine's instruction groups, one mnemonic or more of each: each of these must exist.
   for (const char* m : {"sadd", "sdiv", "sand", "scmp", "bz", "bnz", "call", "ret", "sld", "sst", "tstart", "tread",
                         "phase", "print", "printv", "halt", "padd", "pmul", "pshl", "pcmp", "psel", "pcvt", "prnd",
                         "pflr", "pmov", "pid", "pld", "pst", "pldx", "pstx", "enpush", "enelse", "enpop", "enall",

@@ -4,10 +4,15 @@
 
 #include <OpenImageIO/imageio.h>
 
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <string>
 
 #include "programs/volren/frontend/volume.h"
 
@@ -119,9 +124,9 @@ TEST(Phantom, AnalyticReadings) {
   EXPECT_EQ(c.evaluate(Vec3{95.6, 64, 64}), 0);
 }
 
+// make test installs libvolpack1-dev; without the head this fails with find_head_volume's advice.
 TEST(Den, LoadsTheMriHead) {
-  if (!fs::exists(kBrainSmallPath)) GTEST_SKIP() << kBrainSmallPath << " not installed";
-  Volume v = load_den(kBrainSmallPath);
+  Volume v = load_den(find_head_volume());
   EXPECT_EQ(v.dims, (Int3{128, 128, 84}));
   EXPECT_EQ(v.type, SampleType::U8);
   // Independent figures, from reading the file's bytes after the 62-byte header in Python.
@@ -291,9 +296,44 @@ TEST(Spec, ParsesAndRejects) {
   expect_volume_error([] { load_volume_spec("raw:/x:4x4x4:s9"); }, "raw:/x:4x4x4:s9", "unknown raw sample type");
   expect_volume_error([] { load_volume_spec("volume.nii"); }, "volume.nii", "unknown volume");
   expect_volume_error([] { load_volume_spec("phantom:cube:8@pad:4"); }, "pad", "smaller");
-  if (fs::exists(kBrainSmallPath)) {
-    EXPECT_EQ(load_volume_spec("head@pad:128").dims, (Int3{128, 128, 128}));
-  }
+  EXPECT_EQ(load_volume_spec("head@pad:128").dims, (Int3{128, 128, 128}));
+}
+
+// The head is looked up through dpkg's file list of the package, wherever it put it, and a
+// missing one is an error that says how to get it.
+TEST(HeadVolume, FoundThroughThePackagesFileListOrTheEnvironment) {
+  const char* saved = std::getenv("MPSIM_HEAD_VOLUME");
+  const std::string saved_value = saved ? saved : "";
+  unsetenv("MPSIM_HEAD_VOLUME");
+  const fs::path dir = fs::temp_directory_path() / ("mpsim-head-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir / "info");
+  const fs::path den = dir / "elsewhere" / "brainsmall.den";
+  fs::create_directories(den.parent_path());
+  std::ofstream(den) << "x";
+  auto message = [](const std::function<void()>& f) {
+    try {
+      f();
+    } catch (const VolumeError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string info = (dir / "info").string();
+  EXPECT_NE(message([&] { find_head_volume(info); }).find("head: VolPack's MRI head (brainsmall.den) is not installed: install Debian's libvolpack1-dev"),
+            std::string::npos);
+  std::ofstream(dir / "info" / "libvolpack1-dev:amd64.list") << "/usr/include/volpack.h\n" << (dir / "gone" / "brainsmall.den").string() << "\n";
+  EXPECT_NE(message([&] { find_head_volume(info); }).find("brainsmall.den but it is not on disk"), std::string::npos);
+  std::ofstream(dir / "info" / "libvolpack1-dev:amd64.list") << "/usr/include/volpack.h\n" << den.string() << "\n";
+  EXPECT_EQ(find_head_volume(info), den.string());
+  setenv("MPSIM_HEAD_VOLUME", (dir / "nothing.den").c_str(), 1);
+  EXPECT_NE(message([&] { find_head_volume(info); }).find("MPSIM_HEAD_VOLUME=" + (dir / "nothing.den").string() + " is not a file"),
+            std::string::npos);
+  setenv("MPSIM_HEAD_VOLUME", den.c_str(), 1);
+  EXPECT_EQ(find_head_volume("/nonexistent"), den.string());
+  if (saved) setenv("MPSIM_HEAD_VOLUME", saved_value.c_str(), 1);
+  else unsetenv("MPSIM_HEAD_VOLUME");
+  fs::remove_all(dir);
 }
 
 }  // namespace

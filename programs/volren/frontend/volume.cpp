@@ -6,7 +6,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <limits>
@@ -14,7 +16,32 @@
 
 namespace mpsim::volren {
 
-const char* const kBrainSmallPath = "/usr/share/doc/libvolpack1-dev/examples/brainsmall.den";
+std::string find_head_volume(const std::string& dpkg_info) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (const char* env = std::getenv("MPSIM_HEAD_VOLUME"); env && *env) {
+    if (!fs::is_regular_file(env, ec)) throw VolumeError("head", std::string("MPSIM_HEAD_VOLUME=") + env + " is not a file");
+    return env;
+  }
+  // The package's own list of its files (libvolpack1-dev.list, or with an architecture suffix).
+  std::vector<std::string> listed;
+  for (const auto& e : fs::directory_iterator(dpkg_info, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind("libvolpack1-dev", 0) != 0 || e.path().extension() != ".list") continue;
+    std::ifstream list(e.path());
+    for (std::string line; std::getline(list, line);)
+      if (fs::path(line).filename() == "brainsmall.den") listed.push_back(line);
+  }
+  std::sort(listed.begin(), listed.end());
+  for (const std::string& path : listed)
+    if (fs::is_regular_file(path, ec)) return path;
+  const std::string how = "install Debian's libvolpack1-dev (scripts/install-deps.sh does), or set MPSIM_HEAD_VOLUME to a copy of brainsmall.den";
+  if (!listed.empty())
+    throw VolumeError("head", "libvolpack1-dev lists " + listed.front() +
+                                  " but it is not on disk (a dpkg path-exclude for /usr/share/doc in /etc/dpkg/dpkg.cfg.d drops it): "
+                                  "reinstall the package without that exclusion, or set MPSIM_HEAD_VOLUME to a copy of brainsmall.den");
+  throw VolumeError("head", "VolPack's MRI head (brainsmall.den) is not installed: " + how);
+}
 
 namespace {
 
@@ -542,7 +569,7 @@ VolumeSpec parse_volume_spec(const std::string& full) {
     vs.dims = Int3{vs.n, vs.n, vs.n};
   } else if (spec == "head") {
     vs.kind = VolumeSpec::Head;
-    vs.path = kBrainSmallPath;
+    vs.path = find_head_volume();
     vs.type = SampleType::U8;
   } else if (parts[0] == "den") {
     if (parts.size() < 2) throw VolumeError(full, "expected den:PATH");

@@ -124,13 +124,16 @@ std::vector<std::string> expand_slice_pattern(const std::string& pattern, int fi
 // Zero padding, centred: the old volume sits at offset (new - old) / 2 (rounded down).
 Volume pad_to(const Volume& v, const Int3& dims);
 
-// The head shipped with Debian's libvolpack1-dev examples.
-extern const char* const kBrainSmallPath;
+// The MRI head of VolPack's examples (brainsmall.den, 128 x 128 x 84), found in this order:
+// MPSIM_HEAD_VOLUME (a path), then the file list dpkg keeps for libvolpack1-dev (wherever the
+// package put it). A slim image may list it but not have it (dpkg's path-exclude of
+// /usr/share/doc); then a VolumeError says how to get it. `dpkg_info` is dpkg's database, for tests.
+std::string find_head_volume(const std::string& dpkg_info = "/var/lib/dpkg/info");
 
 // A volume from a command-line spec:
 //   phantom:cube:N[:u8|u16|f32]   phantom:sphere:N[:u8|u16|f32]   (default u16; N^3)
 //   bytes:N                        the cube phantom at 8 bits (the paper timed byte volumes)
-//   head                           kBrainSmallPath
+//   head                           find_head_volume()
 //   PATH.den | den:PATH
 //   raw:PATH:NXxNYxNZ:u8|u16le|u16be|f32le|f32be
 //   slices:PATTERN:FIRST:COUNT
