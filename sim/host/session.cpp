@@ -48,6 +48,7 @@ Session::Session(MachineModel model, isa::Program program, RunOptions options)
     machine_ = std::make_unique<Machine>("dpu", model_, program_, *cores_, options_.fidelity, stats_, *options_.console, trace_.get());
     machine_->acu.max_instructions = options_.max_instructions;
     machine_->acu.quantum_cycles = options_.quantum_cycles;
+    if (options_.on_progress) machine_->acu.on_progress = [this](uint64_t n) { report_progress(n); };
   } else {
     if (!options_.vcd_path.empty()) throw UserError("a VCD needs the SystemC model");
     units_ = std::make_unique<DirectUnits>(*cores_);
@@ -73,6 +74,15 @@ uint32_t Session::data_address(const std::string& label, isa::Section section) c
   if (it == program_.symbols.end() || it->second.section != section)
     throw UserError("the program has no " + std::string(section == isa::Section::PData ? ".pdata" : ".data") + " label '" + label + "'");
   return it->second.value;
+}
+
+void Session::report_progress(uint64_t instructions) {
+  RunProgress p;
+  p.instructions = instructions;
+  p.cycles = acu().now();
+  p.seconds = double(p.cycles) * model_.cycle_seconds();
+  p.phase = &stats_.phases()[acu().phase()].name;
+  options_.on_progress(p);
 }
 
 void Session::run() {
@@ -110,8 +120,10 @@ void Session::run() {
     uint64_t executed = 0;
     while (!plain_acu_->halted()) {
       plain_acu_->step();
-      if (options_.max_instructions && ++executed >= options_.max_instructions && !plain_acu_->halted())
+      ++executed;
+      if (options_.max_instructions && executed >= options_.max_instructions && !plain_acu_->halted())
         throw UserError(instruction_limit_message(program_, plain_acu_->pc(), options_.max_instructions));
+      if (options_.on_progress && executed % kProgressStride == 0) report_progress(executed);
     }
   }
   acu().finish();

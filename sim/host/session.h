@@ -3,6 +3,7 @@
 // through copyIn/copyOut and blockIn/blockOut). `mpsim run` and `mpsim render` are built on it.
 #pragma once
 
+#include <functional>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -13,6 +14,14 @@
 #include "sim/timing/machine_model.h"
 
 namespace mpsim {
+
+// A running program's position, for a progress line.
+struct RunProgress {
+  uint64_t instructions = 0;  // executed so far
+  uint64_t cycles = 0;        // simulated so far
+  double seconds = 0;         // the same, in the machine's time
+  const std::string* phase = nullptr;  // the phase the program is in (its stats name; valid during the call)
+};
 
 struct RunOptions {
   Fidelity fidelity = Fidelity::Cycle;
@@ -29,6 +38,9 @@ struct RunOptions {
   HeatmapQuantity heatmap_of = HeatmapQuantity::SourceLoad;
   uint64_t max_instructions = 0;  // 0: no limit
   uint64_t quantum_cycles = 0;    // SystemC: wait every this many cycles (0: every instruction)
+  // Called every kProgressStride instructions (both kernels) with where the run is; the
+  // caller decides from its clock whether to show it.
+  std::function<void(const RunProgress&)> on_progress;
 };
 
 class Machine;
@@ -51,6 +63,7 @@ class Session {
 
  private:
   AcuCore& acu();
+  void report_progress(uint64_t instructions);
 
   MachineModel model_;
   isa::Program program_;

@@ -9,6 +9,10 @@
 
 namespace mpsim {
 
+// How often a run loop reports its progress, in instructions: a counter test per instruction,
+// and a call (which reads a clock) only every 1024 of them, a few thousand times a second.
+constexpr uint64_t kProgressStride = 1024;
+
 // The state a run works on, shared by the plain and the SystemC machine.
 struct DpuCores {
   explicit DpuCores(const MachineModel& m) : pe(m), xnet(pe), router(pe, m.router) {}

@@ -112,8 +112,10 @@ void Acu::run() {
       // to a quantum; it waits in the schedule's stalls (acu_waits) and at the end.
       uint64_t ahead = core_->acu_time() - std::min(core_->acu_time(), sc_cycles());
       if (ahead && (ahead >= quantum_cycles || st.halted || vcd_)) sync_to(core_->acu_time());
-      if (max_instructions && ++executed >= max_instructions && !st.halted)
+      ++executed;
+      if (max_instructions && executed >= max_instructions && !st.halted)
         throw UserError(instruction_limit_message(prog_, core_->pc(), max_instructions));
+      if (on_progress && executed % kProgressStride == 0) on_progress(executed);
     }
     sync_to(core_->now());
   } catch (...) {

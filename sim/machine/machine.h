@@ -12,6 +12,7 @@
 
 #include <array>
 #include <deque>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -124,6 +125,9 @@ class Acu : public sc_core::sc_module, public DpuUnits, public UnitSchedule {
   // cycles ahead of SystemC time, instead of after every instruction. 0: one event per
   // instruction. The total time is the same; only the events are coarser.
   uint64_t quantum_cycles = 0;
+  // Called every kProgressStride instructions with the count so far (a progress line); the
+  // stride keeps the hook, and the clock its user reads, out of the per-instruction cost.
+  std::function<void(uint64_t instructions)> on_progress;
   // A fault inside the thread is kept here and rethrown by the caller of sc_start.
   std::exception_ptr error;
 
