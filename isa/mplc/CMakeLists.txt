@@ -8,4 +8,4 @@ add_library(mpsim_mplc STATIC listing.cpp)
 target_link_libraries(mpsim_mplc PUBLIC mpsim_mplc_front mpsim_core)
 
 add_executable(mplc main.cpp)
-target_link_libraries(mplc PRIVATE mpsim_mplc)
+target_link_libraries(mplc PRIVATE mpsim_mplc mpsim_version)

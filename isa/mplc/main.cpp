@@ -11,6 +11,7 @@
 
 #include "isa/files.h"
 #include "isa/mplc/mplc.h"
+#include "mpsim_version.h"
 #include "sim/timing/machine_model.h"
 
 using namespace mpsim;
@@ -32,7 +33,8 @@ const char* kUsage =
     "  -O2           as -O1, plus strength reduction and peephole clean-up\n"
     "  --machine M   the target: register counts, memory sizes and costs (default mp1-16k;\n"
     "                mp1-1k ... mp1-16k, mp2-4k, mp2-16k or a .toml path)\n"
-    "  --no-loc      no .loc directives (run-time errors then name assembly lines)\n";
+    "  --no-loc      no .loc directives (run-time errors then name assembly lines)\n"
+    "  --version     print the version and exit\n";
 
 int usage_error(const std::string& msg) {
   std::fprintf(stderr, "mplc: error: %s\n(mplc --help)\n", msg.c_str());
@@ -48,6 +50,7 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
     if (a == "-h" || a == "--help") { std::fputs(kUsage, stdout); return 0; }
+    if (a == "--version") { std::fputs(version_line("mplc").c_str(), stdout); return 0; }
     if (a == "-S") { listing = true; continue; }
     if (a == "-O0" || a == "-O1" || a == "-O2") { level = a[2] - '0'; continue; }
     if (a == "-O") { level = 1; continue; }

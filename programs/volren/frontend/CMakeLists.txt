@@ -13,4 +13,4 @@ target_link_libraries(mpsim_volren PUBLIC mpsim_image_file mpsim_isa)
 
 # The golden model from the command line: renders, decompositions, C tables, filter error.
 add_executable(volren-host volren_host.cpp)
-target_link_libraries(volren-host PRIVATE mpsim_volren)
+target_link_libraries(volren-host PRIVATE mpsim_volren mpsim_version)

@@ -34,6 +34,7 @@
 #include "programs/volren/frontend/shear.h"
 #include "programs/volren/frontend/view.h"
 #include "programs/volren/frontend/volume.h"
+#include "mpsim_version.h"
 
 using namespace mpsim::volren;
 
@@ -546,6 +547,7 @@ int cmd_resample(Args& a) {
 void usage(std::FILE* to) {
   std::fprintf(to,
                "usage: volren-host COMMAND [options]\n"
+               "       volren-host --version\n"
                "  render --volume SPEC [--filter foh|zoh|multipass] [--rotate X,Y,Z] [--composite over|max]\n"
                "         [--arith float32|fixed8] [--sequence ulu|nine-shear|nine-shear-quarter] [--segment L]\n"
                "         [--image out.png] [--format u8|u16|f32] [--screen N] [--dump-warped PREFIX] [--no-headlight]\n"
@@ -570,6 +572,10 @@ int main(int argc, char** argv) {
   std::string cmd = argv[1];
   if (cmd == "-h" || cmd == "--help" || cmd == "help") {
     usage(stdout);
+    return 0;
+  }
+  if (cmd == "--version") {
+    std::fputs(mpsim::version_line("volren-host").c_str(), stdout);
     return 0;
   }
   try {

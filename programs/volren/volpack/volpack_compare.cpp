@@ -41,6 +41,7 @@
 #include "programs/volren/frontend/shear.h"
 #include "programs/volren/frontend/view.h"
 #include "programs/volren/frontend/volume.h"
+#include "mpsim_version.h"
 
 using namespace mpsim::volren;
 
@@ -379,7 +380,8 @@ void usage(std::FILE* to) {
                "usage: volpack-compare image --volume SPEC [--rotate X,Y,Z] [--filter foh|zoh] [--sequence S]\n"
                "                             [--out PREFIX] [--min-psnr DB] [--max-mean-diff LEVELS]\n"
                "                             [--volpack-extra-rotate X,Y,Z]\n"
-               "       volpack-compare conventions\n");
+               "       volpack-compare conventions\n"
+               "       volpack-compare --version\n");
 }
 
 }  // namespace
@@ -388,6 +390,10 @@ int main(int argc, char** argv) {
   if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h")) {
     usage(argc < 2 ? stderr : stdout);
     return argc < 2 ? 2 : 0;
+  }
+  if (!std::strcmp(argv[1], "--version")) {
+    std::fputs(mpsim::version_line("volpack-compare").c_str(), stdout);
+    return 0;
   }
   const std::string cmd = argv[1];
   try {
