@@ -1,5 +1,9 @@
+# What the commands share and a unit test reaches: the progress line.
+add_library(mpsim_cli_support STATIC progress_line.cpp)
+target_include_directories(mpsim_cli_support PUBLIC ${MPSIM_SOURCE_DIR})
+
 add_executable(mpsim mpsim.cpp)
-target_link_libraries(mpsim PRIVATE mpsim_systemc Boost::program_options)
+target_link_libraries(mpsim PRIVATE mpsim_systemc mpsim_cli_support mpsim_version Boost::program_options)
 if(TARGET mpsim_mplc)
   target_link_libraries(mpsim PRIVATE mpsim_mplc)
   target_compile_definitions(mpsim PRIVATE MPSIM_HAVE_MPLC=1)

@@ -1,5 +1,7 @@
-// What the subcommands share in reading their options: counts that refuse a sign (Boost reads
-// "-1" into an unsigned as 2^64 - 1) and the run limits' defaults.
+// What the subcommands share in reading their options: --help and --version, the options of the
+// kernel that `run` and `render` both drive (declared once, so that their defaults cannot drift
+// apart), counts that refuse a sign (Boost reads "-1" into an unsigned as 2^64 - 1) and the run
+// limits' defaults.
 #pragma once
 
 #include <boost/program_options.hpp>
@@ -8,9 +10,12 @@
 #include <cerrno>
 #include <cstdint>
 #include <cstdlib>
+#include <iostream>
 #include <string>
 
 #include "isa/diagnostics.h"
+#include "mpsim_version.h"
+#include "sim/cli/progress_line.h"
 
 namespace mpsim::cli {
 
@@ -18,6 +23,53 @@ namespace mpsim::cli {
 // that every example and every paper frame fits four times over (the longest, 256^3 on the 1K
 // machine unoptimised, executes 22.8 million instructions).
 constexpr uint64_t kDefaultMaxInstructions = 100'000'000;
+
+// The SystemC kernel's temporal decoupling, in cycles. The cycles and the stats are the same for
+// any quantum (tests/cli/same_stats.sh); only the host time differs. Measured on this project's
+// runs: a quantum of 1000 takes a third of the host time of 0 on a singular loop (a million
+// iterations, 5 s against 1.5 s) and about a fifth less on a render; 10^6 gains nothing more.
+constexpr uint64_t kDefaultQuantum = 1000;
+
+// -h/--help and --version, which every command takes.
+inline void add_standard_options(boost::program_options::options_description& desc) {
+  desc.add_options()("help,h", "print this help and exit")("version", "print the version and exit");
+}
+
+// Handles --help (the synopsis, then the options) and --version; true when one was printed.
+inline bool help_or_version(const boost::program_options::variables_map& vm, const boost::program_options::options_description& desc,
+                            const std::string& program, const std::string& synopsis) {
+  if (vm.count("help")) {
+    std::cout << synopsis << "\n\n" << desc;
+    return true;
+  }
+  if (vm.count("version")) {
+    std::cout << version_line(program);
+    return true;
+  }
+  return false;
+}
+
+// The kernel options of `run` and `render`.
+inline void add_kernel_options(boost::program_options::options_description& desc) {
+  desc.add_options()
+      ("plain", "run the cores without the SystemC kernel (same results; no VCD)")
+      ("quantum", boost::program_options::value<std::string>()->default_value(std::to_string(kDefaultQuantum)),
+       "SystemC temporal decoupling: the ACU runs up to this many cycles ahead between events (0: one event per "
+       "instruction). The cycles are the same for any quantum; 1000 is the default because it is the fastest measured "
+       "(a third of the host time of 0 on a singular loop)")
+      ("max-instructions", boost::program_options::value<std::string>()->default_value(std::to_string(kDefaultMaxInstructions)),
+       "stop with an error after this many instructions (0: no limit)")
+      ("progress", boost::program_options::value<std::string>()->default_value("auto"),
+       "a progress line on stderr: auto (on a terminal, for runs over two seconds), always, or never");
+}
+
+inline ProgressMode progress_option(const boost::program_options::variables_map& vm, const std::string& command) {
+  ProgressMode mode;
+  const std::string text = vm["progress"].as<std::string>();
+  if (!parse_progress_mode(text, &mode))
+    throw UserError("mpsim " + command + ": error: --progress must be auto, always or never, not '" + text + "'");
+  return mode;
+}
 
 // A count option (--quantum, --max-instructions): digits only, 0 to 2^64 - 1.
 inline uint64_t count_option(const boost::program_options::variables_map& vm, const char* name) {

@@ -10,10 +10,12 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <sstream>
 
 #include "isa/diagnostics.h"
 #include "isa/files.h"
+#include "sim/cli/cli_options.h"
 #include "programs/volren/driver/render_driver.h"
 #include "programs/volren/frontend/filter_error.h"
 
@@ -30,23 +32,25 @@ const char* kFilters[] = {"zoh", "multipass", "trilinear"};  // PaperErrorNumber
 
 int cmd_filter_error(int argc, char** argv) {
   po::options_description desc("options");
+  cli::add_standard_options(desc);
   desc.add_options()
-      ("help,h", "this help")
       ("machine,m", po::value<std::string>()->default_value("mp1-16k"), "the simulated machine that resamples")
       ("size", po::value<int>()->default_value(128), "phantom size (the paper: 128)")
       ("first", po::value<double>()->default_value(5), "Table II: the first angle (a, a, a), degrees")
       ("last", po::value<double>()->default_value(45), "Table II: the last angle")
       ("step", po::value<double>()->default_value(5), "Table II: the angle step")
-      ("json", po::value<std::string>(), "write the rows here (the report reads reports/quality/*.json)");
+      ("json", po::value<std::string>(), "write the rows here (the report reads reports/quality/*.json)")
+      ("progress", po::value<std::string>()->default_value("auto"),
+       "a progress line on stderr with an estimate of the time left: auto (on a terminal, after two seconds), always, or never");
   po::variables_map vm;
   po::store(po::command_line_parser(argc, argv).options(desc).run(), vm);
   po::notify(vm);
-  if (vm.count("help")) {
-    std::cout << "usage: mpsim filter-error [--machine M] [--size N] [--json OUT]\n\n"
-                 "Tables II and III of the paper from volumes the simulated machine resampled (zoh and trilinear;\n"
-                 "multipass on the host golden model), against the analytic cube and sphere.\n\n" << desc;
+  if (cli::help_or_version(vm, desc, "mpsim filter-error",
+                           "usage: mpsim filter-error [--machine M] [--size N] [--json OUT]\n\n"
+                           "Tables II and III of the paper from volumes the simulated machine resampled (zoh and trilinear;\n"
+                           "multipass on the host golden model), against the analytic cube and sphere."))
     return 0;
-  }
+  const cli::ProgressMode progress_mode = cli::progress_option(vm, "filter-error");
   const int n = vm["size"].as<int>();
   const double first = vm["first"].as<double>(), last = vm["last"].as<double>(), step = vm["step"].as<double>();
   // 4: the phantoms' smallest size; 1024: a 4 GB float volume, beyond any study of the paper's.
@@ -73,6 +77,19 @@ int cmd_filter_error(int argc, char** argv) {
   double sum_mean[3][2] = {}, t3_mean[3][2] = {}, t3_max[3][2] = {};
   int counted = 0;
   std::ostringstream sink;
+  // The rows are alike (an angle's three filters cost about what the next angle's do), so the
+  // time left is the time per row so far times the rows left, once a whole angle has been seen.
+  const size_t rows_total = 2 * angles.size() * 3;
+  size_t rows_done = 0;
+  std::string row_name;
+  std::unique_ptr<cli::ProgressLine> progress = cli::ProgressLine::on_stderr(progress_mode);
+  auto progress_text = [&] {
+    double t = progress->elapsed();
+    std::string s = "mpsim filter-error: row " + std::to_string(rows_done + 1) + " of " + std::to_string(rows_total) + " (" + row_name +
+                    "), " + cli::short_duration(t);
+    if (rows_done >= 3) s += ", about " + cli::short_duration(t / rows_done * (rows_total - rows_done)) + " left";
+    return s;
+  };
   for (int o = 0; o < 2; ++o) {
     volren::PhantomKind kind = o == 0 ? volren::PhantomKind::Cube : volren::PhantomKind::Sphere;
     const volren::Phantom object = volren::paper_phantom(kind, n, volren::SampleType::U16, reading.geometry);
@@ -91,6 +108,10 @@ int cmd_filter_error(int argc, char** argv) {
       for (int f = 0; f < 3; ++f) {
         volren::RayError e;
         std::string source;
+        char name[64];
+        std::snprintf(name, sizeof name, "%s %s %.1f deg", kFilters[f], kObjects[o], a0.x);
+        row_name = name;
+        progress->update(progress_text);
         if (f == 1) {
           e = volren::filter_error(volren::ErrorFilter::Multipass, kind, n, a0, reading);
           source = "host golden model";
@@ -107,6 +128,7 @@ int cmd_filter_error(int argc, char** argv) {
           req.run.fidelity = Fidelity::Functional;  // the values, not the time
           req.run.use_systemc = false;
           req.run.console = &sink;
+          req.run.on_progress = [&](const RunProgress&) { progress->update(progress_text); };
           volren::RenderOutcome out = volren::render_on_machine(req);
           if (!out.golden_equal)
             throw UserError("mpsim filter-error: error: the machine's " + std::string(kFilters[f]) + " warp differs from the golden model's: " +
@@ -118,11 +140,14 @@ int cmd_filter_error(int argc, char** argv) {
                         {"mean", e.mean}, {"max", e.max}, {"rays", e.rays}, {"source", source}});
         if (in_table2) sum_mean[f][o] += e.mean;
         if (std::fabs(a0.x - volren::kTable3Angle) < 1e-9) { t3_mean[f][o] = e.mean; t3_max[f][o] = e.max; }
+        ++rows_done;
+        progress->clear();
         std::fprintf(stderr, "filter-error: %-9s %-6s %5.1f deg: mean %9.1f max %9.1f (%s)\n", kFilters[f], kObjects[o], a0.x, e.mean, e.max, source.c_str());
       }
       if (o == 0 && in_table2) ++counted;
     }
   }
+  progress->finish("mpsim filter-error: " + std::to_string(rows_done) + " rows in " + cli::short_duration(progress->elapsed()));
   using P = volren::PaperErrorNumbers;
   auto pct = [](double sim, double paper) { return 100.0 * (sim - paper) / paper; };
   double sum_abs = 0, worst = 0;

@@ -1,4 +1,4 @@
-// mpsim: the command line of the simulator. Subcommands: run, asm, disasm, recost, models.
+// mpsim: the command line of the simulator, one subcommand per entry of kCommands.
 // Every user mistake ends in a message saying what and where, and a non-zero exit.
 #include <systemc>
 
@@ -9,6 +9,7 @@
 #include <cstring>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -33,21 +34,6 @@ namespace mpsim { int cmd_render(int argc, char** argv); int cmd_filter_error(in
 
 namespace {
 
-const char* kUsage =
-    "usage: mpsim <command> [options]\n"
-    "\n"
-    "commands:\n"
-    "  run PROGRAM      run a program (.mpl, .s or a program image) on a simulated machine\n"
-    "  render           render a volume with the paper's renderer on a simulated machine\n"
-    "  filter-error     the paper's filter-quality tables from volumes the simulated machine resampled\n"
-    "  asm FILE.s       assemble to a program image (-o FILE)\n"
-    "  disasm FILE      disassemble a program image to assembly\n"
-    "  recost STATS     re-cost a saved run (--stats JSON) under another model or --set values\n"
-    "  models           list the machine models and the keys a model file has\n"
-    "  isa              print the instruction reference\n"
-    "\n"
-    "`mpsim <command> --help` describes each command's options.\n";
-
 isa::AsmTarget target_of(const MachineModel& m) {
   isa::AsmTarget t;
   t.singular_regs = m.acu.registers;
@@ -62,11 +48,36 @@ bool ends_with(const std::string& s, const char* tail) {
   return s.size() >= n && s.compare(s.size() - n, n, tail) == 0;
 }
 
-// A program image, assembly (.s) or MPL (.mpl, compiled on the fly at `opt_level`).
+enum class SourceKind { Mpl, Assembly };
+
+// What a source file is, by its extension: the one place that decides it. MasPar's own MPL
+// files end in .m; .mpl is this project's older name. A program image is known by its
+// contents instead, whatever its name.
+struct SourceExtension {
+  const char* extension;
+  SourceKind kind;
+};
+constexpr SourceExtension kSourceExtensions[] = {
+    {".m", SourceKind::Mpl},
+    {".mpl", SourceKind::Mpl},
+    {".s", SourceKind::Assembly},
+};
+
+SourceKind source_kind(const std::string& path) {
+  for (const auto& e : kSourceExtensions)
+    if (ends_with(path, e.extension)) return e.kind;
+  std::string known;
+  for (const auto& e : kSourceExtensions) known += std::string(known.empty() ? "" : ", ") + e.extension;
+  throw UserError(path + ": error: not a program image, and not a source file by its name (" + known +
+                  "; .m and .mpl are MPL, .s is assembly)");
+}
+
+// A program image, assembly or MPL (compiled on the fly at `opt_level`).
 isa::Program load_program(const std::string& path, const MachineModel* m, int opt_level = 1) {
   if (isa::is_program_file(path)) return isa::read_program_file(path);
-  SourceFile src = SourceFile::read(path);
-  if (ends_with(path, ".mpl")) {
+  SourceFile src = SourceFile::read(path);  // first: a missing file is better named as missing
+  SourceKind kind = source_kind(path);
+  if (kind == SourceKind::Mpl) {
 #ifdef MPSIM_HAVE_MPLC
     if (!m) throw UserError(path + ": error: compiling MPL needs a machine model");
     mplc::CompileOptions opt = mplc::options_for(*m, opt_level);
@@ -92,12 +103,6 @@ std::string model_path_beside(const std::string& stats_path) {
 
 void write_text(const std::string& path, const std::string& text) { write_file_atomically(path, text); }
 
-bool help_requested(const po::variables_map& vm, const po::options_description& desc, const char* synopsis) {
-  if (!vm.count("help")) return false;
-  std::cout << synopsis << "\n" << desc;
-  return true;
-}
-
 po::variables_map parse(int argc, char** argv, const po::options_description& desc, const po::positional_options_description& pos) {
   po::variables_map vm;
   po::store(po::command_line_parser(argc, argv).options(desc).positional(pos).run(), vm);
@@ -107,9 +112,9 @@ po::variables_map parse(int argc, char** argv, const po::options_description& de
 
 int cmd_run(int argc, char** argv) {
   po::options_description desc("options");
+  cli::add_standard_options(desc);
   desc.add_options()
-      ("help,h", "this help")
-      ("program", po::value<std::string>(), "assembly source (.s) or program image")
+      ("program", po::value<std::string>(), "the program: MPL (.m, .mpl), assembly (.s) or a program image")
       ("machine,m", po::value<std::string>()->default_value("mp1-16k"), "machine model: a name in models/ (mp1-1k ... mp1-16k, mp2-4k, mp2-16k) or a .toml path")
       ("fidelity,f", po::value<std::string>()->default_value("cycle"), "functional (no timing), analytic (router rounds from port loads alone), cycle (the router's multistage network, round by round)")
       ("set", po::value<std::vector<std::string>>()->composing(), "override a model key for this run: --set cost.pe.f32_mul=100 (repeatable)")
@@ -119,15 +124,17 @@ int cmd_run(int argc, char** argv) {
       ("heatmap", po::value<std::string>(), "write a PNG heat map of one router operation over the cluster grid here")
       ("heatmap-op", po::value<int64_t>()->default_value(-1), "which router operation (from 0); default: the one that took the most cycles")
       ("heatmap-of", po::value<std::string>()->default_value("load"), "what the heat map shows: load (messages sent per cluster), dst-load (received), blocked (refused attempts)")
-      ("max-instructions", po::value<std::string>()->default_value(std::to_string(cli::kDefaultMaxInstructions)), "stop with an error after this many instructions (0: no limit)")
-      ("plain", "run the cores without the SystemC kernel (same results; no VCD)")
-      ("quantum", po::value<std::string>()->default_value("0"), "SystemC temporal decoupling: let the ACU run this many cycles ahead between events (0: one event per instruction)")
       ("quiet,q", "print only the program's console output")
       ("opt,O", po::value<int>()->default_value(1), "MPL programs: the compiler's optimisation level, 0, 1 or 2");
+  cli::add_kernel_options(desc);
   po::positional_options_description pos;
   pos.add("program", 1);
   po::variables_map vm = parse(argc, argv, desc, pos);
-  if (help_requested(vm, desc, "usage: mpsim run PROGRAM.mpl|.s [--machine M] [-O N] [--fidelity F] [--set k=v]... [--stats S.json] [--trace T.json] [--vcd V.vcd]\n\nRuns a program on a simulated machine and prints its console output, the simulated\ntime and where the cycles went."))
+  if (cli::help_or_version(vm, desc, "mpsim run",
+                           "usage: mpsim run PROGRAM.m|.mpl|.s|.img [--machine M] [-O N] [--fidelity F] [--set k=v]...\n"
+                           "                 [--stats S.json] [--trace T.json] [--vcd V.vcd]\n\n"
+                           "Runs a program on a simulated machine and prints its console output, the simulated\n"
+                           "time and where the cycles went."))
     return 0;
   if (!vm.count("program")) throw UserError("mpsim run: error: no program given (mpsim run --help)");
   std::vector<std::string> sets = vm.count("set") ? vm["set"].as<std::vector<std::string>>() : std::vector<std::string>{};
@@ -141,6 +148,7 @@ int cmd_run(int argc, char** argv) {
   if (vm.count("vcd")) opt.vcd_path = vm["vcd"].as<std::string>();
   opt.max_instructions = cli::count_option(vm, "max-instructions");
   opt.quantum_cycles = cli::count_option(vm, "quantum");
+  cli::ProgressMode progress_mode = cli::progress_option(vm, "run");
   if (vm.count("heatmap")) {
     opt.heatmap_path = vm["heatmap"].as<std::string>();
     opt.heatmap_op = vm["heatmap-op"].as<int64_t>();
@@ -159,10 +167,20 @@ int cmd_run(int argc, char** argv) {
   if (opt_level < 0 || opt_level > 2) throw UserError("mpsim run: error: -O takes 0, 1 or 2");
   isa::Program prog = load_program(prog_path, &model, opt_level);
 
+  // Made before the session, which writes the program's output through its guard.
+  std::unique_ptr<cli::ProgressLine> progress = cli::ProgressLine::on_stderr(progress_mode);
+  opt.console = &progress->guard(std::cout);
+  opt.on_progress = [&](const RunProgress& p) {
+    progress->update([&] {
+      return "mpsim run: " + cli::run_progress_text(*p.phase, p.cycles, p.seconds, p.instructions, progress->elapsed());
+    });
+  };
   Session session(model, std::move(prog), opt);
   session.run();
-  std::cout.flush();
   const RunStats& st = session.stats();
+  progress->finish("mpsim run: " + cli::run_progress_text("", st.total_cycles, double(st.total_cycles) * model.cycle_seconds(),
+                                                          st.instructions, progress->elapsed()));
+  std::cout.flush();
   if (!vm.count("quiet")) std::cout << format_summary(st, model, fid_name);
   if (vm.count("stats")) {
     std::string path = vm["stats"].as<std::string>();
@@ -176,13 +194,14 @@ int cmd_run(int argc, char** argv) {
 
 int cmd_asm(int argc, char** argv) {
   po::options_description desc("options");
-  desc.add_options()("help,h", "this help")("source", po::value<std::string>(), "assembly source")
+  cli::add_standard_options(desc);
+  desc.add_options()("source", po::value<std::string>(), "assembly source")
       ("output,o", po::value<std::string>(), "program image to write")
       ("machine,m", po::value<std::string>(), "check registers against this machine model");
   po::positional_options_description pos;
   pos.add("source", 1);
   po::variables_map vm = parse(argc, argv, desc, pos);
-  if (help_requested(vm, desc, "usage: mpsim asm FILE.s -o FILE.img [--machine M]")) return 0;
+  if (cli::help_or_version(vm, desc, "mpsim asm", "usage: mpsim asm FILE.s -o FILE.img [--machine M]\n\nAssembles a source file to a program image.")) return 0;
   if (!vm.count("source") || !vm.count("output")) throw UserError("mpsim asm: error: need a source file and -o OUTPUT");
   check_output_path("-o", vm["output"].as<std::string>());
   std::unique_ptr<MachineModel> m;
@@ -197,11 +216,12 @@ int cmd_asm(int argc, char** argv) {
 
 int cmd_disasm(int argc, char** argv) {
   po::options_description desc("options");
-  desc.add_options()("help,h", "this help")("image", po::value<std::string>(), "program image or assembly source");
+  cli::add_standard_options(desc);
+  desc.add_options()("image", po::value<std::string>(), "program image or assembly source");
   po::positional_options_description pos;
   pos.add("image", 1);
   po::variables_map vm = parse(argc, argv, desc, pos);
-  if (help_requested(vm, desc, "usage: mpsim disasm FILE")) return 0;
+  if (cli::help_or_version(vm, desc, "mpsim disasm", "usage: mpsim disasm FILE\n\nPrints a program image (or an assembly source, assembled) as assembly.")) return 0;
   if (!vm.count("image")) throw UserError("mpsim disasm: error: no program given");
   std::cout << isa::disassemble(load_program(vm["image"].as<std::string>(), nullptr));
   return 0;
@@ -209,13 +229,14 @@ int cmd_disasm(int argc, char** argv) {
 
 int cmd_recost(int argc, char** argv) {
   po::options_description desc("options");
-  desc.add_options()("help,h", "this help")("stats", po::value<std::string>(), "a --stats JSON of a run")
+  cli::add_standard_options(desc);
+  desc.add_options()("stats", po::value<std::string>(), "a --stats JSON of a run")
       ("machine,m", po::value<std::string>(), "machine model (default: the run's)")
       ("set", po::value<std::vector<std::string>>()->composing(), "override a model key (repeatable)");
   po::positional_options_description pos;
   pos.add("stats", 1);
   po::variables_map vm = parse(argc, argv, desc, pos);
-  if (help_requested(vm, desc, "usage: mpsim recost STATS.json [--machine M] [--set k=v]...\n\nPrints the run's cycles per phase under another cost model, from its saved counts,\nwithout simulating it again.")) return 0;
+  if (cli::help_or_version(vm, desc, "mpsim recost", "usage: mpsim recost STATS.json [--machine M] [--set k=v]...\n\nPrints the run's cycles per phase under another cost model, from its saved counts,\nwithout simulating it again.")) return 0;
   if (!vm.count("stats")) throw UserError("mpsim recost: error: no stats file given");
   std::string path = vm["stats"].as<std::string>();
   // 1 GB: a hundred times the stats of the longest paper frame.
@@ -252,28 +273,107 @@ int cmd_recost(int argc, char** argv) {
 }
 
 int cmd_models(int argc, char** argv) {
+  po::options_description desc("options");
+  cli::add_standard_options(desc);
+  po::variables_map vm = parse(argc, argv, desc, {});
+  if (cli::help_or_version(vm, desc, "mpsim models", "usage: mpsim models\n\nLists the machine models and the keys a model file has, with their types and meanings."))
+    return 0;
   std::cout << "machine models in " << models_dir() << ": mp1-1k mp1-2k mp1-4k mp1-8k mp1-16k mp2-4k mp2-16k\n\nkeys of a model file:\n";
   for (const auto& k : model_schema()) std::printf("  %-34s %-34s %s\n", k.key.c_str(), k.type.c_str(), k.meaning.c_str());
   return 0;
 }
 
+int cmd_isa(int argc, char** argv) {
+  po::options_description desc("options");
+  cli::add_standard_options(desc);
+  po::variables_map vm = parse(argc, argv, desc, {});
+  if (cli::help_or_version(vm, desc, "mpsim isa", "usage: mpsim isa\n\nPrints the instruction reference (Markdown), generated from the ISA table.")) return 0;
+  std::cout << isa::isa_reference_markdown();
+  return 0;
+}
+
+struct Command {
+  const char* name;
+  const char* operands;  // shown after the name in the overview
+  const char* summary;   // one line
+  int (*run)(int argc, char** argv);
+};
+
+// The overview, `mpsim help CMD` and the dispatch all read this table.
+const Command kCommands[] = {
+    {"run", "PROGRAM", "run a program (MPL .m or .mpl, assembly .s, or an image)", cmd_run},
+#ifdef MPSIM_HAVE_RENDER
+    {"render", "", "render a volume with the paper's renderer", mpsim::cmd_render},
+    {"filter-error", "", "the paper's filter-error tables (II and III)", mpsim::cmd_filter_error},
+#endif
+    {"asm", "FILE.s", "assemble to a program image (-o FILE)", cmd_asm},
+    {"disasm", "FILE", "disassemble a program image to assembly", cmd_disasm},
+    {"recost", "STATS", "re-cost a saved run (--stats) under another model", cmd_recost},
+    {"models", "", "list the machine models and a model file's keys", cmd_models},
+    {"isa", "", "print the instruction reference", cmd_isa},
+};
+
+const Command* find_command(const std::string& name) {
+  for (const auto& c : kCommands)
+    if (name == c.name) return &c;
+  return nullptr;
+}
+
+std::string overview() {
+  std::string s =
+      "usage: mpsim COMMAND [OPTIONS]\n"
+      "       mpsim help [COMMAND]\n"
+      "       mpsim --version\n"
+      "\n"
+      "A cycle-level simulator of the MasPar MP-1 and MP-2: runs MPL and assembly programs on a\n"
+      "simulated machine and says where the cycles went.\n"
+      "\n"
+      "commands:\n";
+  char line[160];
+  for (const auto& c : kCommands) {
+    std::snprintf(line, sizeof line, "  %-16s %s\n", (std::string(c.name) + (*c.operands ? " " : "") + c.operands).c_str(), c.summary);
+    s += line;
+  }
+  return s + "\n'mpsim help COMMAND' (or 'mpsim COMMAND --help') describes a command and its options.\n";
+}
+
+std::string command_names() {
+  std::string s;
+  for (const auto& c : kCommands) s += std::string(s.empty() ? "" : ", ") + c.name;
+  return s;
+}
+
+// `mpsim help [COMMAND]`: a command's help is its own --help, so that the two cannot differ.
+int cmd_help(int argc, char** argv) {
+  if (argc < 2) {
+    std::cout << overview();
+    return 0;
+  }
+  if (argc > 2) throw UserError("mpsim help: error: one command at a time, not '" + std::string(argv[1]) + "' and '" + argv[2] + "'");
+  const Command* c = find_command(argv[1]);
+  if (!c) throw UserError("mpsim help: error: unknown command '" + std::string(argv[1]) + "' (the commands: " + command_names() + ")");
+  char help[] = "--help";
+  char* args[] = {argv[1], help, nullptr};
+  return c->run(2, args);
+}
+
 int dispatch(int argc, char** argv) {
-  if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h" || std::string(argv[1]) == "help") {
-    std::cout << kUsage;
-    return argc < 2 ? 2 : 0;
+  if (argc < 2) {
+    std::cout << overview();
+    return 2;
   }
   std::string cmd = argv[1];
-  if (cmd == "run") return cmd_run(argc - 1, argv + 1);
-#ifdef MPSIM_HAVE_RENDER
-  if (cmd == "render") return mpsim::cmd_render(argc - 1, argv + 1);
-  if (cmd == "filter-error") return mpsim::cmd_filter_error(argc - 1, argv + 1);
-#endif
-  if (cmd == "asm") return cmd_asm(argc - 1, argv + 1);
-  if (cmd == "disasm") return cmd_disasm(argc - 1, argv + 1);
-  if (cmd == "recost") return cmd_recost(argc - 1, argv + 1);
-  if (cmd == "models") return cmd_models(argc - 1, argv + 1);
-  if (cmd == "isa") { std::cout << isa::isa_reference_markdown(); return 0; }
-  std::cerr << "mpsim: error: unknown command '" << cmd << "'\n\n" << kUsage;
+  if (cmd == "--help" || cmd == "-h") {
+    std::cout << overview();
+    return 0;
+  }
+  if (cmd == "--version") {
+    std::cout << version_line("mpsim");
+    return 0;
+  }
+  if (cmd == "help") return cmd_help(argc - 1, argv + 1);
+  if (const Command* c = find_command(cmd)) return c->run(argc - 1, argv + 1);
+  std::cerr << "mpsim: error: unknown command '" << cmd << "'\n\n" << overview();
   return 2;
 }
 

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <sstream>
 
 #include "isa/diagnostics.h"
@@ -45,8 +46,8 @@ std::string seconds(double s) {
 
 int cmd_render(int argc, char** argv) {
   po::options_description desc("options");
+  cli::add_standard_options(desc);
   desc.add_options()
-      ("help,h", "this help")
       ("machine,m", po::value<std::string>()->default_value("mp1-16k"), "machine model (see mpsim models)")
       ("volume,v", po::value<std::string>()->default_value("phantom:sphere:128"),
        "phantom:cube:N, phantom:sphere:N, bytes:N, head (the MRI head brainsmall.den), PATH.den, raw:PATH:XxYxZ:TYPE, slices:PATTERN:FIRST:COUNT; add @pad:N to zero-pad")
@@ -71,24 +72,21 @@ int cmd_render(int argc, char** argv) {
       ("fidelity,f", po::value<std::string>()->default_value("cycle"), "functional, analytic or cycle")
       ("set", po::value<std::vector<std::string>>()->composing(), "override a model key (repeatable)")
       ("trace", po::value<std::string>(), "Chrome/Perfetto trace")
-      ("vcd", po::value<std::string>(), "ACU-level VCD")
-      ("plain", "run without the SystemC kernel")
-      ("quantum", po::value<std::string>()->default_value("1000"), "SystemC temporal decoupling in cycles (0: an event per instruction)")
-      ("max-instructions", po::value<std::string>()->default_value(std::to_string(cli::kDefaultMaxInstructions)), "stop with an error after this many instructions (0: no limit)");
+      ("vcd", po::value<std::string>(), "ACU-level VCD");
+  cli::add_kernel_options(desc);
   po::variables_map vm;
   po::store(po::command_line_parser(argc, argv).options(desc).run(), vm);
   po::notify(vm);
-  if (vm.count("help")) {
-    std::cout << "usage: mpsim render [--machine M] [--volume V] [--filter foh|zoh] [--rotate X,Y,Z] [--composite over|max]\n"
-                 "                    [--image out.png] [--stats out.json] [--trace ...]\n\n"
-                 "Renders a volume on a simulated machine with the paper's renderer (programs/volren/render.mpl), prints\n"
-                 "the simulated frame time per phase, the router's rounds and congestion, and checks the image against\n"
-                 "the host golden model bit for bit.\n\n"
-                 "The defaults are the readings of what the paper leaves open that reports/REPORT.md argues from its\n"
-                 "text and its timing (section \"What the paper leaves open\"): nine-shear, max, z-in-cluster, the foh fast path, every\n"
-                 "pass at every angle, PPS before the frame.\n\n" << desc;
+  if (cli::help_or_version(vm, desc, "mpsim render",
+                           "usage: mpsim render [--machine M] [--volume V] [--filter foh|zoh] [--rotate X,Y,Z] [--composite over|max]\n"
+                           "                    [--image out.png] [--stats out.json] [--trace ...]\n\n"
+                           "Renders a volume on a simulated machine with the paper's renderer (programs/volren/render.mpl), prints\n"
+                           "the simulated frame time per phase, the router's rounds and congestion, and checks the image against\n"
+                           "the host golden model bit for bit.\n\n"
+                           "The defaults are the readings of what the paper leaves open that reports/REPORT.md argues from its\n"
+                           "text and its timing (section \"What the paper leaves open\"): nine-shear, max, z-in-cluster, the foh fast path, every\n"
+                           "pass at every angle, PPS before the frame."))
     return 0;
-  }
   volren::RenderRequest req;
   req.machine = vm["machine"].as<std::string>();
   if (vm.count("set")) req.sets = vm["set"].as<std::vector<std::string>>();
@@ -141,6 +139,7 @@ int cmd_render(int argc, char** argv) {
   req.run.use_systemc = !vm.count("plain");
   req.run.quantum_cycles = cli::count_option(vm, "quantum");
   req.run.max_instructions = cli::count_option(vm, "max-instructions");
+  cli::ProgressMode progress_mode = cli::progress_option(vm, "render");
   // Every output is checked before the render, so that a long run does not end in a lost file.
   for (const char* o : {"image", "stats", "trace", "vcd"})
     if (vm.count(o)) check_output_path(std::string("--") + o, vm[o].as<std::string>());
@@ -151,8 +150,18 @@ int cmd_render(int argc, char** argv) {
   if (vm.count("trace")) req.run.trace_path = vm["trace"].as<std::string>();
   if (vm.count("vcd")) req.run.vcd_path = vm["vcd"].as<std::string>();
 
+  // The line covers the simulated frame; the front end's work around it (compiling, loading,
+  // the golden model) is not counted in instructions, and no ETA is given: one frame has no
+  // earlier frame to be measured against.
+  std::unique_ptr<cli::ProgressLine> progress = cli::ProgressLine::on_stderr(progress_mode);
+  req.run.console = &progress->guard(std::cout);
+  req.run.on_progress = [&](const RunProgress& p) {
+    progress->update([&] { return "mpsim render: " + cli::run_progress_text(*p.phase, p.cycles, p.seconds, p.instructions, progress->elapsed()); });
+  };
   volren::RenderOutcome out = volren::render_on_machine(req);
   const auto& j = out.stats;
+  progress->finish("mpsim render: " + cli::run_progress_text("", j["cycles"].get<uint64_t>(), j["seconds"].get<double>(),
+                                                             j["instructions"].get<uint64_t>(), progress->elapsed()));
   const auto& L = out.layout;
   std::cout << "rendered " << req.volume << " on " << j["machine"].get<std::string>() << " (" << L.px << " x " << L.py << " x " << L.pz
             << " subcubes of " << L.j << " x " << L.i << " x " << L.k << ", overlap " << L.ovl << "/" << L.ovh << ", mapping "

@@ -152,3 +152,58 @@ set_tests_properties(cli.hostile.recost_other_machine PROPERTIES DEPENDS cli.sta
 add_test(NAME cli.soak_hundred_renders COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/soak.sh 100 ${OUT}/soak --
          ${MPSIM} render --machine mp1-1k --volume phantom:sphere:16 --rotate 20,35,10)
 set_tests_properties(cli.soak_hundred_renders PROPERTIES LABELS long TIMEOUT 1800)
+
+# The surface every program shares: --version, help for one command, MPL by either extension, one
+# quantum default, and a progress line that stays on stderr.
+add_executable(mpsim_cli_tests progress_line_test.cpp)
+target_link_libraries(mpsim_cli_tests PRIVATE mpsim_cli_support GTest::gtest_main)
+gtest_discover_tests(mpsim_cli_tests DISCOVERY_TIMEOUT 60)
+
+set(VERSION_TEXT "${PROJECT_VERSION}")
+if(MPSIM_GIT_COMMIT)
+  set(VERSION_TEXT "${PROJECT_VERSION}, git ${MPSIM_GIT_COMMIT}")
+endif()
+cli_test(version 0 "mpsim ${VERSION_TEXT}" ${MPSIM} --version)
+foreach(cmd run render filter-error asm disasm recost models isa)
+  cli_test(version.${cmd} 0 "mpsim ${cmd} ${VERSION_TEXT}" ${MPSIM} ${cmd} --version)
+endforeach()
+cli_test(version.mplc 0 "mplc (mpsim) ${VERSION_TEXT}" ${MPLC} --version)
+cli_test(version.volren_host 0 "volren-host (mpsim) ${VERSION_TEXT}" $<TARGET_FILE:volren-host> --version)
+if(TARGET volpack-compare)
+  cli_test(version.volpack_compare 0 "volpack-compare (mpsim) ${VERSION_TEXT}" $<TARGET_FILE:volpack-compare> --version)
+endif()
+if(TARGET mpsim-isa-doc)
+  cli_test(version.isa_doc 0 "mpsim-isa-doc ${VERSION_TEXT}" $<TARGET_FILE:mpsim-isa-doc> --version)
+endif()
+
+cli_test(help.overview 0 "usage: mpsim COMMAND|||run PROGRAM|||filter-error|||'mpsim help COMMAND'" ${MPSIM} help)
+cli_test(help.run 0 "usage: mpsim run PROGRAM|||--fidelity|||--quantum" ${MPSIM} help run)
+cli_test(help.render 0 "usage: mpsim render|||--volume" ${MPSIM} help render)
+cli_test(help.models 0 "usage: mpsim models" ${MPSIM} help models)
+# The command's help and not the overview: its output has no command list.
+cli_test(help.not_overview 0 "no overview" sh -c "${MPSIM} help asm | grep -q 'commands:' || echo no overview")
+cli_test(help.unknown 1 "mpsim help: error: unknown command 'nosuch' (the commands: run, render" ${MPSIM} help nosuch)
+cli_test(help.two 1 "mpsim help: error: one command at a time" ${MPSIM} help run render)
+
+# MasPar's MPL files end in .m: the same program as .m and .mpl.
+configure_file(${EX}/hello.mpl ${OUT}/hello.m COPYONLY)
+cli_test(mpl_dot_m 0 "hello from the ACU: 1024 PEs in a 32 x 32 grid" ${MPSIM} run ${OUT}/hello.m --machine mp1-1k)
+file(WRITE ${OUT}/program.txt "        halt\n")
+cli_test(bad.extension 1 "program.txt: error: not a program image, and not a source file by its name (.m, .mpl, .s" ${MPSIM} run ${OUT}/program.txt)
+
+# One --quantum default, declared once for both commands.
+cli_test(quantum.run 0 "--quantum arg (=1000)" ${MPSIM} run --help)
+cli_test(quantum.render 0 "--quantum arg (=1000)" ${MPSIM} render --help)
+
+# The progress line, forced on with stderr not a terminal: its lines on stderr, stdout unchanged.
+file(WRITE ${OUT}/loop.mpl "void main() {\n  int i, s = 0;\n  for (i = 0; i < 5000; i++) s = s + i;\n  printf(\"%d\\n\", s);\n}\n")
+set(PROGRESS ${CMAKE_CURRENT_SOURCE_DIR}/progress_streams.sh)
+add_test(NAME cli.progress.run COMMAND ${PROGRESS} ${OUT}/progress-run ", phase main, " -- ${MPSIM} run ${OUT}/loop.mpl --machine mp1-1k)
+add_test(NAME cli.progress.run_plain COMMAND ${PROGRESS} ${OUT}/progress-plain ", phase main, " -- ${MPSIM} run ${OUT}/loop.mpl --machine mp1-1k --plain)
+add_test(NAME cli.progress.run_final COMMAND ${PROGRESS} ${OUT}/progress-final ", halted, " -- ${MPSIM} run ${EX}/reduce.s --machine mp1-1k)
+add_test(NAME cli.progress.render COMMAND ${PROGRESS} ${OUT}/progress-render ", halted, " --
+         ${MPSIM} render --machine mp1-1k --volume phantom:sphere:16 --check no)
+cli_test(bad.progress 1 "mpsim run: error: --progress must be auto, always or never, not 'sometimes'" ${MPSIM} run ${EX}/reduce.s --progress sometimes)
+# filter-error's line counts its rows and, once it has seen a whole angle, estimates the time left.
+cli_test(progress.filter_error 0 "mpsim filter-error: row 1 of 12 (zoh cube 15.0 deg)|||mpsim filter-error: 12 rows in"
+         ${MPSIM} filter-error --machine mp1-1k --size 32 --first 15 --last 45 --step 30 --progress=always)
