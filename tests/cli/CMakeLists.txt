@@ -168,9 +168,6 @@ target_link_libraries(mpsim_cli_tests PRIVATE mpsim_cli_support GTest::gtest_mai
 gtest_discover_tests(mpsim_cli_tests DISCOVERY_TIMEOUT 60)
 
 set(VERSION_TEXT "${PROJECT_VERSION}")
-if(MPSIM_GIT_COMMIT)
-  set(VERSION_TEXT "${PROJECT_VERSION}, git ${MPSIM_GIT_COMMIT}")
-endif()
 cli_test(version 0 "mpsim ${VERSION_TEXT}" ${MPSIM} --version)
 foreach(cmd run render filter-error asm disasm recost models isa)
   cli_test(version.${cmd} 0 "mpsim ${cmd} ${VERSION_TEXT}" ${MPSIM} ${cmd} --version)
