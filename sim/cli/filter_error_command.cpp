@@ -177,7 +177,7 @@ int cmd_filter_error(int argc, char** argv) {
     std::string path = vm["json"].as<std::string>();
     nlohmann::json doc = {
         {"format", "volren-filter-error-1"},
-        {"reading", "FILTER_ERROR.md's paper reading: voxel centres, closed cube faces, centres at n/2, all rays, "
+        {"reading", "FILTER_ERROR.md's paper reading: voxel centres, the cube |x - n/2| < n/4, centres at n/2, all rays, "
                     "16-bit phantoms by truncation; zoh and trilinear resampled on the simulated " + vm["machine"].as<std::string>() +
                     " (bit-identical to the golden model), multipass on the host golden model"},
         {"size", n}, {"rows", rows}};

@@ -11,11 +11,11 @@ namespace {
 
 constexpr double kPeak = 65535;
 
-// The zero order hold reconstructs the discrete cube (voxels lo .. lo + w - 1) as the box from
-// lo - 1/2 to lo + w - 1/2; the analytic cube of the reading is [lo, lo + w - 1]. Every sample in
-// the shell between them is wrong by the peak, every other one is right, so the mean over all
-// n^2 rays is the shell's volume, w^3 - (w - 1)^3, times the peak over n^2, for any rotation
-// generic enough that the samples fill the shell evenly.
+// The analytic cube of the reading is |x - c| < w/2 (c = n/2, width w = n/2); its voxels are the
+// w - 1 lattice points inside, which the zero order hold reconstructs as the box |x - c| <
+// (w - 1)/2. Every sample in the shell between the two is wrong by the peak, every other one is
+// right, so the mean over all n^2 rays is the shell's volume, w^3 - (w - 1)^3, times the peak
+// over n^2, for any rotation generic enough that the samples fill the shell evenly.
 double zoh_cube_mean_from_geometry(int n) {
   const double w = n / 2.0;
   return (w * w * w - (w - 1) * (w - 1) * (w - 1)) * kPeak / (double(n) * n);
@@ -72,8 +72,8 @@ TEST(FilterError, PermutationWarpMatchesDirectResampling) {
   EXPECT_NEAR(foh.mean, dbl.mean, 1e-3 * dbl.mean);
 }
 
-// The 128^3 tables against the paper: all nine means within 2%, the maxima apart from the
-// multipass cube's within 5% (FILTER_ERROR.md explains that one), the 18 numbers 1.5% on average.
+// The 128^3 tables against the paper: all nine means within 2%, the maxima within 5%, the 18
+// numbers 1% on average.
 TEST(FilterErrorLong, PaperTablesAt128) {
   PaperTables t = paper_tables(128, paper_reading(), diagonal_rotations(kTable2First, kTable2Last, kTable2Step));
   std::vector<double> d = t.percent_differences();
@@ -82,10 +82,9 @@ TEST(FilterErrorLong, PaperTablesAt128) {
       const int base = 6 * f + 3 * k;
       EXPECT_LT(std::abs(d[base + 0]), 2.0) << "Table II mean, filter " << f << " object " << k;
       EXPECT_LT(std::abs(d[base + 1]), 2.0) << "Table III mean, filter " << f << " object " << k;
-      const bool knife_edge = f == 1 && k == 0;
-      EXPECT_LT(std::abs(d[base + 2]), knife_edge ? 10.0 : 5.0) << "Table III max, filter " << f << " object " << k;
+      EXPECT_LT(std::abs(d[base + 2]), 5.0) << "Table III max, filter " << f << " object " << k;
     }
-  EXPECT_LT(t.mean_abs_percent(), 1.5);
+  EXPECT_LT(t.mean_abs_percent(), 1.0);
 }
 
 }  // namespace

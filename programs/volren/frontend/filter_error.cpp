@@ -216,8 +216,10 @@ ErrorReading paper_reading() {
   r.rotation_centre_on_middle_voxel = false;
   r.screen_centre_on_middle_voxel = false;
   r.geometry.sphere_centre_on_middle_voxel = false;
-  r.geometry.cube_centre_on_middle_voxel = true;
-  r.geometry.cube_faces = PhantomGeometry::CubeFaces::OnVoxelCentres;
+  // The cube about the same lattice point as the sphere and the rotation: |x - n/2| < n/4, open
+  // faces 64 apart, voxels n/4 + 1 .. 3n/4 - 1 (FILTER_ERROR.md, "the cube").
+  r.geometry.cube_centre_on_middle_voxel = false;
+  r.geometry.cube_faces = PhantomGeometry::CubeFaces::OpenAboutCentre;
   // What the measuring program stores is 16-bit, converted as C converts (truncation): the
   // phantoms and every multipass pass (a shear pass writes a volume the next one reads). The
   // direct filters' samples are compared with the object as computed, in float.

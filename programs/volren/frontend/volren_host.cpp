@@ -395,10 +395,23 @@ int cmd_sensitivity(Args& a) {
       {"screen centre at (n-1)/2", [](ErrorReading& r) { r.screen_centre_on_middle_voxel = true; }},
       {"sphere centre at (n-1)/2", [](ErrorReading& r) { r.geometry.sphere_centre_on_middle_voxel = true; }},
       {"all centres at (n-1)/2", [](ErrorReading& r) { r.rotation_centre_on_middle_voxel = r.screen_centre_on_middle_voxel = r.geometry.sphere_centre_on_middle_voxel = true; }},
-      {"cube half-open [n/4, 3n/4)", [](ErrorReading& r) { r.geometry.cube_faces = CF::HalfOpen; }},
-      {"cube faces half a voxel beyond", [](ErrorReading& r) { r.geometry.cube_faces = CF::HalfVoxelBeyond; }},
-      {"cube faces outside (open)", [](ErrorReading& r) { r.geometry.cube_faces = CF::Open; }},
-      {"cube centred at n/2", [](ErrorReading& r) { r.geometry.cube_centre_on_middle_voxel = false; }},
+      // The cube on the loop bounds' voxels n/4 .. 3n/4 - 1 (centred on (n - 1)/2), faces four ways.
+      {"cube [n/4, 3n/4 - 1], faces through the outer voxels", [](ErrorReading& r) {
+         r.geometry.cube_centre_on_middle_voxel = true;
+         r.geometry.cube_faces = CF::OnVoxelCentres;
+       }},
+      {"cube half-open [n/4, 3n/4)", [](ErrorReading& r) {
+         r.geometry.cube_centre_on_middle_voxel = true;
+         r.geometry.cube_faces = CF::HalfOpen;
+       }},
+      {"cube [n/4 - 1/2, 3n/4 - 1/2]", [](ErrorReading& r) {
+         r.geometry.cube_centre_on_middle_voxel = true;
+         r.geometry.cube_faces = CF::HalfVoxelBeyond;
+       }},
+      {"cube open (n/4, 3n/4 - 1)", [](ErrorReading& r) {
+         r.geometry.cube_centre_on_middle_voxel = true;
+         r.geometry.cube_faces = CF::Open;
+       }},
       {"phantom voxels rounded", [](ErrorReading& r) { r.quantisation = Quantisation::Round; }},
       {"resampled values truncated to 16 bits", [](ErrorReading& r) { r.output = OutputRounding::Truncate; }},
       {"resampled values rounded to 16 bits", [](ErrorReading& r) { r.output = OutputRounding::Round; }},

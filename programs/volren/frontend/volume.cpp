@@ -244,6 +244,11 @@ Phantom paper_phantom(PhantomKind kind, int n, SampleType type, const PhantomGeo
       ph.cube_hi = lo + width - 1;
       ph.lower_face_inside = ph.upper_face_inside = false;
       break;
+    case PhantomGeometry::CubeFaces::OpenAboutCentre:
+      ph.cube_lo = c - width / 2;
+      ph.cube_hi = c + width / 2;
+      ph.lower_face_inside = ph.upper_face_inside = false;
+      break;
   }
   ph.peak = max_sample_value(type);
   return ph;

@@ -78,6 +78,8 @@ struct PhantomGeometry {
     HalfOpen,         // [lo, lo + w): the loop bounds; w voxels, analytic width w
     HalfVoxelBeyond,  // [lo - 1/2, lo + w - 1/2]: w voxels, analytic width w about the middle
     Open,             // (lo, lo + w - 1): faces outside; w - 2 voxels
+    OpenAboutCentre,  // |x - c| < w/2 about the cube's centre c: analytic width w, w - 1 voxels
+                      // when c is a lattice point (33..95 in 128^3 with c = n/2)
   };
   CubeFaces cube_faces = CubeFaces::OnVoxelCentres;
 };
