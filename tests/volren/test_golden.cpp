@@ -158,6 +158,35 @@ TEST(Warp, MultipassApproximatesTheRotation) {
   EXPECT_GT(worst, 1e-4);  // but it is a different filter
 }
 
+// Through 85..90 degrees about each axis, and just short of 90, the multipass warp stays as close
+// to direct trilinear resampling as it is at 30 degrees: Paeth's shears of nearly 90 degrees
+// (tan 45 ~ 1) about an even volume's half-voxel centre move every pass by half a voxel and
+// average, so the warp must take the quarter turn exactly and shear only the rest.
+TEST(Warp, MultipassIsStableUpToAQuarterTurn) {
+  const Int3 d{32, 32, 32};
+  Volume v(d, SampleType::F32);
+  for (int32_t z = 0; z < 32; ++z)
+    for (int32_t y = 0; y < 32; ++y)
+      for (int32_t x = 0; x < 32; ++x) {
+        double r2 = (x - 13.0) * (x - 13.0) + (y - 17.5) * (y - 17.5) + (z - 15.0) * (z - 15.0);
+        v.ref(x, y, z) = float(std::exp(-r2 / 30));
+      }
+  auto error = [&](const EulerDegrees& e) {
+    ViewTransform view(default_view(d, e));
+    Volume m = warp_multipass(v, view, Arithmetic::Float32);
+    Volume t = warp_trilinear_backward(v, view, Arithmetic::Float32);
+    double worst = 0;
+    for (size_t i = 0; i < m.size(); ++i) worst = std::max(worst, double(std::abs(m.values[i] - t.values[i])));
+    return worst;
+  };
+  const double at30 = error(EulerDegrees{30, 0, 0});
+  for (int axis = 0; axis < 3; ++axis)
+    for (double a : {85.0, 86.0, 87.0, 88.0, 89.0, 89.9, 89.999, 90.0, 90.001, 91.0, -89.999}) {
+      EulerDegrees e{axis == 0 ? a : 0, axis == 1 ? a : 0, axis == 2 ? a : 0};
+      EXPECT_LT(error(e), 1.5 * at30) << "axis " << axis << ", " << a << " degrees";
+    }
+}
+
 TEST(Composite, OverClosedForm) {
   // Two samples of alpha 1/2, intensity 1: E = 1/2 + 1/2 * 1/2, T = 1/4.
   Volume a(Int3{1, 1, 2}, SampleType::F32), i(Int3{1, 1, 2}, SampleType::F32);

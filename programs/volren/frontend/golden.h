@@ -92,7 +92,10 @@ Volume warp_zoh(const Volume& src, const ViewTransform& view, Arithmetic arithme
 // the 180-degree flips of ShearSequence::NineShear), each pass resampled along its axis with
 // linear interpolation. Intermediate grids grow to hold everything unless clip_to_volume_box.
 struct MultipassOptions {
-  ShearSequence sequence = ShearSequence::NineShear;
+  // Quarter turns first, exact on the lattice, so that no pass shears by more than 45 degrees:
+  // near 90 the shears' tan(a/2) approaches 1 and each pass, taken about an even volume's
+  // half-voxel centre, moves by half a voxel and averages (the image blurs and loses light).
+  ShearSequence sequence = ShearSequence::NineShearQuarterTurns;
   bool clip_to_volume_box = false;
   // Paeth's pair per axis: shear u by v, v by u, u by v (false) or its mirror v, u, v (true).
   bool mirrored_pairs = false;

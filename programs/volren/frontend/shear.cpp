@@ -198,7 +198,10 @@ std::vector<LatticeStep> nine_shear_steps(const EulerDegrees& angles, bool quart
     double deg = normalise_degrees(per_axis[axis]);
     int turns = 0;
     if (quarter_turns) {
+      // The nearest quarter turn; a tie (45, 135 degrees) turns toward 0, fewer passes and the
+      // same shear size.
       turns = static_cast<int>(std::lround(deg / 90.0));
+      if (std::abs(deg - 90.0 * turns) == 45.0) turns += deg > 0 ? -1 : 1;
     } else if (std::abs(deg) > 90) {
       turns = deg > 0 ? 2 : -2;
     }
