@@ -78,6 +78,8 @@ struct PhantomGeometry {
     HalfOpen,         // [lo, lo + w): the loop bounds; w voxels, analytic width w
     HalfVoxelBeyond,  // [lo - 1/2, lo + w - 1/2]: w voxels, analytic width w about the middle
     Open,             // (lo, lo + w - 1): faces outside; w - 2 voxels
+    OpenAboutCentre,  // |x - c| < w/2 about the cube's centre c: analytic width w, w - 1 voxels
+                      // when c is a lattice point (33..95 in 128^3 with c = n/2)
   };
   CubeFaces cube_faces = CubeFaces::OnVoxelCentres;
 };
@@ -124,13 +126,16 @@ std::vector<std::string> expand_slice_pattern(const std::string& pattern, int fi
 // Zero padding, centred: the old volume sits at offset (new - old) / 2 (rounded down).
 Volume pad_to(const Volume& v, const Int3& dims);
 
-// The head shipped with Debian's libvolpack1-dev examples.
-extern const char* const kBrainSmallPath;
+// The MRI head of VolPack's examples (brainsmall.den, 128 x 128 x 84), found in this order:
+// MPSIM_HEAD_VOLUME (a path), then the file list dpkg keeps for libvolpack1-dev (wherever the
+// package put it). A slim image may list it but not have it (dpkg's path-exclude of
+// /usr/share/doc); then a VolumeError says how to get it. `dpkg_info` is dpkg's database, for tests.
+std::string find_head_volume(const std::string& dpkg_info = "/var/lib/dpkg/info");
 
 // A volume from a command-line spec:
 //   phantom:cube:N[:u8|u16|f32]   phantom:sphere:N[:u8|u16|f32]   (default u16; N^3)
 //   bytes:N                        the cube phantom at 8 bits (the paper timed byte volumes)
-//   head                           kBrainSmallPath
+//   head                           find_head_volume()
 //   PATH.den | den:PATH
 //   raw:PATH:NXxNYxNZ:u8|u16le|u16be|f32le|f32be
 //   slices:PATTERN:FIRST:COUNT
