@@ -256,10 +256,20 @@ void PeArrayCore::read_words(uint32_t pe, uint32_t addr, uint32_t* words, size_t
 void PeArrayCore::broadcast_bytes(uint32_t addr, const uint8_t* data, size_t n) {
   if (uint64_t(addr) + n > mem_bytes_)
     throw MachineFault("PE data of " + std::to_string(n) + " bytes does not fit in PE memory (" + std::to_string(mem_bytes_) + " bytes)");
-  for (size_t k = 0; k < n; ++k) {
-    uint32_t a = addr + uint32_t(k);
+  // A whole word is the same on every PE: composed once and filled (a render's .pdata is tens of
+  // KB on 16K PEs, and byte by byte it cost 5-7% of the frame's host time). The partial words at
+  // either end keep their other bytes.
+  for (size_t k = 0; k < n;) {
+    const uint32_t a = addr + uint32_t(k);
     uint32_t* words = mem_words(a / 4);
-    for (uint32_t pe = 0; pe < npe_; ++pe) words[pe] = lane_write(words[pe], a % 4, 1, data[k]);
+    if (a % 4 == 0 && n - k >= 4) {
+      const uint32_t w = uint32_t(data[k]) | uint32_t(data[k + 1]) << 8 | uint32_t(data[k + 2]) << 16 | uint32_t(data[k + 3]) << 24;
+      std::fill(words, words + npe_, w);
+      k += 4;
+    } else {
+      for (uint32_t pe = 0; pe < npe_; ++pe) words[pe] = lane_write(words[pe], a % 4, 1, data[k]);
+      ++k;
+    }
   }
 }
 

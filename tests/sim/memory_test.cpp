@@ -122,3 +122,30 @@ TEST(PeMemory, AcuReachesOnePE) {
   EXPECT_EQ(d->pe().reg(2)[6], 18u);
   EXPECT_EQ(int32_t(d->pe().read_mem(5, 4, DataType::I32)), -9);
 }
+
+// A program's .pdata reaches every PE at any address and length: whole words and the bytes of the
+// partial words at either end, the other bytes of those words kept (a host model of the bytes).
+TEST(PeMemory, BroadcastBytesAtAnyAlignmentMatchesAHostModel) {
+  const MachineModel& m = model("mp1-1k");
+  PeArrayCore pe(m);
+  std::mt19937_64 rng(5);
+  const uint32_t n = pe.npe();
+  constexpr uint32_t kBytes = 64;
+  std::vector<std::vector<uint8_t>> shadow(n, std::vector<uint8_t>(kBytes));
+  for (uint32_t i = 0; i < n; ++i) {
+    for (auto& b : shadow[i]) b = uint8_t(rng());
+    pe.write_bytes(i, 0, shadow[i].data(), kBytes);
+  }
+  for (int rep = 0; rep < 40; ++rep) {
+    const uint32_t addr = uint32_t(rng() % 24), len = uint32_t(rng() % 24);
+    std::vector<uint8_t> data(len);
+    for (auto& b : data) b = uint8_t(rng());
+    pe.broadcast_bytes(addr, data.data(), len);
+    for (uint32_t i = 0; i < n; ++i) std::copy(data.begin(), data.end(), shadow[i].begin() + addr);
+    for (uint32_t i : {0u, 1u, n / 2, n - 1}) {
+      std::vector<uint8_t> got(kBytes);
+      pe.read_bytes(i, 0, got.data(), kBytes);
+      ASSERT_EQ(got, shadow[i]) << "PE " << i << ", " << len << " bytes at " << addr;
+    }
+  }
+}
