@@ -11,13 +11,19 @@
 
 namespace mpsim::mplc {
 
+isa::AsmTarget asm_target_for(const MachineModel& m) {
+  isa::AsmTarget t;
+  t.singular_regs = m.acu.registers;
+  t.plural_regs = m.pe.registers;
+  t.flag_regs = m.pe.flags;
+  t.name = m.name;
+  return t;
+}
+
 CompileOptions options_for(const MachineModel& m, int opt_level) {
   CompileOptions o;
   o.opt_level = opt_level;
-  o.target.singular_regs = m.acu.registers;
-  o.target.plural_regs = m.pe.registers;
-  o.target.flag_regs = m.pe.flags;
-  o.target.name = m.name;
+  o.target = asm_target_for(m);
   o.pe_memory_bytes = m.pe.memory_bytes;
   o.acu_memory_bytes = m.acu.memory_bytes;
   o.machine = &m;

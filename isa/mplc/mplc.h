@@ -66,6 +66,8 @@ struct CompileOptions {
 // The register counts, memory sizes and cost model of a machine (implemented with the
 // listing, which links the timing model).
 CompileOptions options_for(const MachineModel& m, int opt_level);
+// The register counts alone, for assembling a program for that machine.
+isa::AsmTarget asm_target_for(const MachineModel& m);
 
 // MPL source to assembly text in the syntax of isa/README.md.
 std::string compile(const SourceFile& src, const CompileOptions& opt, Diagnostics& diags);

@@ -34,15 +34,6 @@ namespace mpsim { int cmd_render(int argc, char** argv); int cmd_filter_error(in
 
 namespace {
 
-isa::AsmTarget target_of(const MachineModel& m) {
-  isa::AsmTarget t;
-  t.singular_regs = m.acu.registers;
-  t.plural_regs = m.pe.registers;
-  t.flag_regs = m.pe.flags;
-  t.name = m.name;
-  return t;
-}
-
 bool ends_with(const std::string& s, const char* tail) {
   size_t n = std::strlen(tail);
   return s.size() >= n && s.compare(s.size() - n, n, tail) == 0;
@@ -90,7 +81,7 @@ isa::Program load_program(const std::string& path, const MachineModel* m, int op
 #endif
   }
   Diagnostics d;
-  isa::Program p = isa::assemble(src, m ? target_of(*m) : isa::AsmTarget{}, d);
+  isa::Program p = isa::assemble(src, m ? mplc::asm_target_for(*m) : isa::AsmTarget{}, d);
   if (d.has_errors()) throw UserError(d.format());
   return p;
 }
@@ -209,7 +200,7 @@ int cmd_asm(int argc, char** argv) {
   if (vm.count("machine")) m = std::make_unique<MachineModel>(load_machine_model(vm["machine"].as<std::string>()));
   SourceFile src = SourceFile::read(vm["source"].as<std::string>());
   Diagnostics d;
-  isa::Program p = isa::assemble(src, m ? target_of(*m) : isa::AsmTarget{}, d);
+  isa::Program p = isa::assemble(src, m ? mplc::asm_target_for(*m) : isa::AsmTarget{}, d);
   if (d.has_errors()) throw UserError(d.format());
   isa::write_program_file(p, vm["output"].as<std::string>());
   return 0;

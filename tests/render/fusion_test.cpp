@@ -94,13 +94,8 @@ void expect_same(const Outcome& fused, const Outcome& plain, const std::string& 
 }
 
 isa::Program assemble(const std::string& text, const MachineModel& m) {
-  isa::AsmTarget t;
-  t.singular_regs = m.acu.registers;
-  t.plural_regs = m.pe.registers;
-  t.flag_regs = m.pe.flags;
-  t.name = m.name;
   Diagnostics d;
-  isa::Program p = isa::assemble(SourceFile("test.s", text), t, d);
+  isa::Program p = isa::assemble(SourceFile("test.s", text), mplc::asm_target_for(m), d);
   if (d.has_errors()) throw std::runtime_error(d.format());
   return p;
 }

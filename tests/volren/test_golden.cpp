@@ -21,6 +21,18 @@ Volume random_volume(const Int3& d, SampleType t, uint32_t seed, int margin = 0)
   return out;
 }
 
+// A smooth blob exp(-|p - c|^2 / width) in float.
+Volume gaussian_volume(const Int3& d, const Vec3& c, double width) {
+  Volume v(d, SampleType::F32);
+  for (int32_t z = 0; z < d[2]; ++z)
+    for (int32_t y = 0; y < d[1]; ++y)
+      for (int32_t x = 0; x < d[0]; ++x) {
+        double r2 = (x - c[0]) * (x - c[0]) + (y - c[1]) * (y - c[1]) + (z - c[2]) * (z - c[2]);
+        v.ref(x, y, z) = float(std::exp(-r2 / width));
+      }
+  return v;
+}
+
 TEST(Trilinear, ExactOnLinearFunctions) {
   // f = 3 + 2x - y + 0.5z: every voxel and every weight product is exact or nearly so in float.
   Volume v(Int3{16, 16, 16}, SampleType::F32);
@@ -142,13 +154,7 @@ TEST(Warp, ZohTakesTheNearestVoxel) {
 TEST(Warp, MultipassApproximatesTheRotation) {
   // A smooth volume: the multipass warp stays close to direct trilinear resampling.
   const Int3 d{32, 32, 32};
-  Volume v(d, SampleType::F32);
-  for (int32_t z = 0; z < 32; ++z)
-    for (int32_t y = 0; y < 32; ++y)
-      for (int32_t x = 0; x < 32; ++x) {
-        double r2 = (x - 15.5) * (x - 15.5) + (y - 15.5) * (y - 15.5) + (z - 15.5) * (z - 15.5);
-        v.ref(x, y, z) = float(std::exp(-r2 / 40));
-      }
+  const Volume v = gaussian_volume(d, Vec3{15.5, 15.5, 15.5}, 40);
   ViewTransform view(default_view(d, EulerDegrees{30, 40, 50}));
   Volume m = warp_multipass(v, view, Arithmetic::Float32);
   Volume t = warp_trilinear_backward(v, view, Arithmetic::Float32);
@@ -164,13 +170,7 @@ TEST(Warp, MultipassApproximatesTheRotation) {
 // average, so the warp must take the quarter turn exactly and shear only the rest.
 TEST(Warp, MultipassIsStableUpToAQuarterTurn) {
   const Int3 d{32, 32, 32};
-  Volume v(d, SampleType::F32);
-  for (int32_t z = 0; z < 32; ++z)
-    for (int32_t y = 0; y < 32; ++y)
-      for (int32_t x = 0; x < 32; ++x) {
-        double r2 = (x - 13.0) * (x - 13.0) + (y - 17.5) * (y - 17.5) + (z - 15.0) * (z - 15.0);
-        v.ref(x, y, z) = float(std::exp(-r2 / 30));
-      }
+  const Volume v = gaussian_volume(d, Vec3{13.0, 17.5, 15.0}, 30);
   auto error = [&](const EulerDegrees& e) {
     ViewTransform view(default_view(d, e));
     Volume m = warp_multipass(v, view, Arithmetic::Float32);

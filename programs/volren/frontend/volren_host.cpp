@@ -389,6 +389,12 @@ int cmd_sensitivity(Args& a) {
     std::vector<EulerDegrees> table2 = {};
   };
   using CF = PhantomGeometry::CubeFaces;
+  auto loop_bound_cube = [](CF faces) {
+    return [faces](ErrorReading& r) {
+      r.geometry.cube_centre_on_middle_voxel = true;
+      r.geometry.cube_faces = faces;
+    };
+  };
   std::vector<Row> rows = {
       {"the reading (paper_reading())", [](ErrorReading&) {}},
       {"rotation and screen centre at (n-1)/2", [](ErrorReading& r) { r.rotation_centre_on_middle_voxel = r.screen_centre_on_middle_voxel = true; }},
@@ -396,22 +402,10 @@ int cmd_sensitivity(Args& a) {
       {"sphere centre at (n-1)/2", [](ErrorReading& r) { r.geometry.sphere_centre_on_middle_voxel = true; }},
       {"all centres at (n-1)/2", [](ErrorReading& r) { r.rotation_centre_on_middle_voxel = r.screen_centre_on_middle_voxel = r.geometry.sphere_centre_on_middle_voxel = true; }},
       // The cube on the loop bounds' voxels n/4 .. 3n/4 - 1 (centred on (n - 1)/2), faces four ways.
-      {"cube [n/4, 3n/4 - 1], faces through the outer voxels", [](ErrorReading& r) {
-         r.geometry.cube_centre_on_middle_voxel = true;
-         r.geometry.cube_faces = CF::OnVoxelCentres;
-       }},
-      {"cube half-open [n/4, 3n/4)", [](ErrorReading& r) {
-         r.geometry.cube_centre_on_middle_voxel = true;
-         r.geometry.cube_faces = CF::HalfOpen;
-       }},
-      {"cube [n/4 - 1/2, 3n/4 - 1/2]", [](ErrorReading& r) {
-         r.geometry.cube_centre_on_middle_voxel = true;
-         r.geometry.cube_faces = CF::HalfVoxelBeyond;
-       }},
-      {"cube open (n/4, 3n/4 - 1)", [](ErrorReading& r) {
-         r.geometry.cube_centre_on_middle_voxel = true;
-         r.geometry.cube_faces = CF::Open;
-       }},
+      {"cube [n/4, 3n/4 - 1], faces through the outer voxels", loop_bound_cube(CF::OnVoxelCentres)},
+      {"cube half-open [n/4, 3n/4)", loop_bound_cube(CF::HalfOpen)},
+      {"cube [n/4 - 1/2, 3n/4 - 1/2]", loop_bound_cube(CF::HalfVoxelBeyond)},
+      {"cube open (n/4, 3n/4 - 1)", loop_bound_cube(CF::Open)},
       {"phantom voxels rounded", [](ErrorReading& r) { r.quantisation = Quantisation::Round; }},
       {"resampled values truncated to 16 bits", [](ErrorReading& r) { r.output = OutputRounding::Truncate; }},
       {"resampled values rounded to 16 bits", [](ErrorReading& r) { r.output = OutputRounding::Round; }},
