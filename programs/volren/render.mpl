@@ -17,6 +17,7 @@
 //   NX NY NZ          the volume            SX SY SZ   the screen box
 //   PX PY PZ          processor divisions   J I K      the subcube
 //   OVL OVH           overlap below, above  MAXSTEPS   room for the permutation's steps
+//   RX RY RZ          the permutation warp's edge ring on each axis (0: none; golden.h EdgeRing)
 //   FIXED8            0: float32, 1: 8-bit data with fixed point
 //   FILTER            0: FOH (permutation warp, trilinear), 1: ZOH (backward, nearest),
 //                     2: multipass (Paeth's shears, each pass resampled linearly along its axis)
@@ -238,8 +239,163 @@ plural int sub_slot(plural unsigned int x, plural unsigned int y, plural unsigne
   return ((z % K) * I + (y % I)) * J + (x % J);
 }
 
-// The permutation warp (FOH): every object voxel goes to the screen sample M(q); the value sent
-// is the trilinear resample of the object at T^-1(M(q)), read from the local extended box.
+// A ring point's reconstruction footprint touches the volume (elsewhere its sample is 0, and
+// the footprint may lie outside this PE's extended box).
+plural int touches(plural int x0, plural int y0, plural int z0) {
+  return x0 >= -1 && x0 < NX && y0 >= -1 && y0 < NY && z0 >= -1 && z0 < NZ;
+}
+
+// The permutation warp of one ring point q (outside the volume; the front end's EdgeRing), held by
+// this PE: warp_foh's step for a voxel, sent only where its footprint touches the volume, and
+// never counted as dropped. (The
+// voxels' own loop keeps the step inline: as a call it costs the optimised frame some 14%.)
+void warp_ring_point(plural int q0, plural int q1, plural int q2) {
+  int n;
+  plural int ox = my_s * J, oy = my_r * I, oz = my_t * K;
+  // p' = M(q): the steps in order, each a signed permutation or a rounded shear.
+  plural int p0 = q0, p1 = q1, p2 = q2;
+  for (n = 0; n < nsteps; n++) {
+    if (st_perm[n]) {
+      plural int a0 = p0, a1 = p1, a2 = p2;
+      plural int s0 = a0, s1 = a0, s2 = a0;
+      if (st_src[3 * n] == 1) s0 = a1; if (st_src[3 * n] == 2) s0 = a2;
+      if (st_src[3 * n + 1] == 1) s1 = a1; if (st_src[3 * n + 1] == 2) s1 = a2;
+      if (st_src[3 * n + 2] == 1) s2 = a1; if (st_src[3 * n + 2] == 2) s2 = a2;
+      p0 = st_sign[3 * n] * s0 + st_tr[3 * n];
+      p1 = st_sign[3 * n + 1] * s1 + st_tr[3 * n + 1];
+      p2 = st_sign[3 * n + 2] * s2 + st_tr[3 * n + 2];
+    } else {
+      plural int pu = p0, pv = p0;
+      if (st_u[n] == 1) pu = p1; if (st_u[n] == 2) pu = p2;
+      if (st_v[n] == 1) pv = p1; if (st_v[n] == 2) pv = p2;
+      plural int shift;
+      if (FIXED8) {
+        plural int sq = st_qu[n] * pu + st_qv[n] * pv + st_qoff[n];
+        shift = (sq + 32768) >> 16;
+      } else {
+        plural float cu = st_cu[n] * (float)pu;
+        plural float cv = st_cv[n] * (float)pv;
+        plural float s = cu + cv;
+        s = s + st_off[n];
+        shift = (int)floor(s + 0.5f);
+      }
+      if (st_axis[n] == 0) p0 = p0 + shift;
+      if (st_axis[n] == 1) p1 = p1 + shift;
+      if (st_axis[n] == 2) p2 = p2 + shift;
+    }
+  }
+  if (p0 >= 0 && p0 < SX && p1 >= 0 && p1 < SY && p2 >= 0 && p2 < SZ) {
+    // T^-1(p'), then the trilinear footprint in the local extended box.
+    plural int x0, y0, z0, idx, reach;
+    if (FIXED8) {
+      plural int h0 = 2 * p0 - c2[0], h1 = 2 * p1 - c2[1], h2 = 2 * p2 - c2[2];
+      plural int r0 = m15[0] * h0 + m15[1] * h1 + m15[2] * h2 + r16[0];
+      plural int r1 = m15[3] * h0 + m15[4] * h1 + m15[5] * h2 + r16[1];
+      plural int r2 = m15[6] * h0 + m15[7] * h1 + m15[8] * h2 + r16[2];
+      x0 = r0 >> 16; y0 = r1 >> 16; z0 = r2 >> 16;
+      plural int fx = (r0 >> 8) & 255, fy = (r1 >> 8) & 255, fz = (r2 >> 8) & 255;
+      reach = touches(x0, y0, z0);
+      if (reach) {
+        idx = ((z0 - oz + OVL) * EY + (y0 - oy + OVL)) * EX + (x0 - ox + OVL);
+        trilinear_q(idx, fx, fy, fz);
+      }
+    } else {
+      plural float d0 = (float)p0 - cen[0], d1 = (float)p1 - cen[1], d2 = (float)p2 - cen[2];
+      plural float acc;
+      acc = minv[0] * d0; acc = acc + minv[1] * d1; acc = acc + minv[2] * d2;
+      plural float r0 = acc + rc[0];
+      acc = minv[3] * d0; acc = acc + minv[4] * d1; acc = acc + minv[5] * d2;
+      plural float r1 = acc + rc[1];
+      acc = minv[6] * d0; acc = acc + minv[7] * d1; acc = acc + minv[8] * d2;
+      plural float r2 = acc + rc[2];
+      plural float bx = floor(r0), by = floor(r1), bz = floor(r2);
+      x0 = (int)bx; y0 = (int)by; z0 = (int)bz;
+      plural float fx = r0 - bx, fy = r1 - by, fz = r2 - bz;
+      reach = touches(x0, y0, z0);
+      if (reach) {
+        idx = ((z0 - oz + OVL) * EY + (y0 - oy + OVL)) * EX + (x0 - ox + OVL);
+        trilinear(idx, fx, fy, fz);
+      }
+    }
+    if (reach) {
+      plural int dest = owner(p0, p1, p2), slot = sub_slot(p0, p1, p2);
+      if (LOCAL_FOH && dest == iproc) {
+        if (FIXED8) { scr_a8[slot] = (unsigned char)res_a; scr_i8[slot] = (unsigned char)res_i; }
+        else { scr_a[slot] = res_a; scr_i[slot] = res_i; }
+      } else {
+        if (!LOCAL_FOH || globalor(1)) {
+          if (FIXED8) {
+            router[dest].scr_a8[slot] = (unsigned char)res_a;
+            router[dest].scr_i8[slot] = (unsigned char)res_i;
+          } else {
+            router[dest].scr_a[slot] = res_a;
+            router[dest].scr_i[slot] = res_i;
+          }
+        }
+      }
+      my_sent++;
+    }
+  }
+}
+
+// The edge ring (RX, RY, RZ deep on each side; 0: none): every lattice point outside the volume
+// and inside the ring, sent by the PE whose subcube is nearest it (its coordinates clamped to the
+// PEs' box). In three parts, so that no point comes twice: outside the volume in x; inside in x
+// and outside in y; inside in x and y and outside in z. A part's two sides run at once, on
+// different PEs, unless the PEs at the low face may also hold the high side.
+const int XSIDES = 1 + (PX == 1 || NX < J);
+const int YSIDES = 1 + (PY == 1 || NY < I);
+const int ZSIDES = 1 + (PZ == 1 || NZ < K);
+
+// Coordinate rr of a ring side: below the volume (-1 - rr) or above it (n + rr). With one pass
+// for both sides, the PEs at the low face take the low side.
+plural int ring_coord(int rr, int side, int sides, int n, plural int at_low) {
+  plural int q = n + rr;
+  if (sides == 2) {
+    if (side == 0) q = -1 - rr;
+  } else if (at_low) {
+    q = -1 - rr;
+  }
+  return q;
+}
+// Whether this PE holds coordinate q of an axis of `size`-voxel subcubes on `procs` PEs, `mine`
+// being its own subcube there.
+plural int holds(plural int q, int size, int procs, plural int mine) {
+  plural int c = q;
+  if (c < 0) c = 0;
+  if (c >= size * procs) c = size * procs - 1;
+  return c / size == mine;
+}
+
+void warp_ring() {
+  int rr, side, a, b;
+  plural int ox = my_s * J, oy = my_r * I, oz = my_t * K;
+  for (side = 0; side < XSIDES; side++)
+    for (rr = 0; rr < RX; rr++)
+      for (b = -RZ; b < K + RZ; b++)
+        for (a = -RY; a < I + RY; a++) {
+          plural int q0 = ring_coord(rr, side, XSIDES, NX, my_s == 0), q1 = oy + a, q2 = oz + b;
+          if (holds(q0, J, PX, my_s) && holds(q1, I, PY, my_r) && holds(q2, K, PZ, my_t) &&
+              q1 >= -RY && q1 < NY + RY && q2 >= -RZ && q2 < NZ + RZ)
+            warp_ring_point(q0, q1, q2);
+        }
+  for (side = 0; side < YSIDES; side++)
+    for (rr = 0; rr < RY; rr++)
+      for (b = -RZ; b < K + RZ; b++)
+        for (a = 0; a < J; a++) {
+          plural int q0 = ox + a, q1 = ring_coord(rr, side, YSIDES, NY, my_r == 0), q2 = oz + b;
+          if (q0 < NX && holds(q1, I, PY, my_r) && holds(q2, K, PZ, my_t) && q2 >= -RZ && q2 < NZ + RZ)
+            warp_ring_point(q0, q1, q2);
+        }
+  for (side = 0; side < ZSIDES; side++)
+    for (rr = 0; rr < RZ; rr++)
+      for (b = 0; b < I; b++)
+        for (a = 0; a < J; a++) {
+          plural int q0 = ox + a, q1 = oy + b, q2 = ring_coord(rr, side, ZSIDES, NZ, my_t == 0);
+          if (q0 < NX && q1 < NY && holds(q2, K, PZ, my_t)) warp_ring_point(q0, q1, q2);
+        }
+}
+
 void warp_foh() {
   int j, i, k, n;
   plural int ox = my_s * J, oy = my_r * I, oz = my_t * K;
@@ -332,6 +488,7 @@ void warp_foh() {
       }
     }
   }
+  if (RX + RY + RZ > 0) warp_ring();
 }
 
 // The backward zero order hold: every screen sample fetches the object voxel nearest T^-1(p')

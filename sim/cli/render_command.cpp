@@ -62,6 +62,7 @@ int cmd_render(int argc, char** argv) {
       ("pps-in-frame", po::value<std::string>()->default_value("no"), "yes: the frame's timer includes PPS (shading); no: PPS runs before the timed frame")
       ("pps", po::value<std::string>()->default_value("machine"), "machine: the machine shades the volume (PPS); golden: the front end loads the host golden model's shading, bit-exact with the machine's, and PPS is not simulated (the frame is the same)")
       ("local-fast-path", po::value<std::string>()->default_value("foh"), "samples that stay on their PE skip the router, and an operation no PE needs is skipped: foh (the permutation warp only: it short-circuits the identity; the default reading), no, or yes (both filters)")
+      ("edge-ring", po::value<std::string>()->default_value("auto"), "auto: the permutation warp also sends the ring of lattice points around the volume that the data's faces need (where data reaches a face, trilinear samples up to a voxel outside it are not 0; SIMD cost shown in the stats' edge_ring), or no: the volume's voxels only, as the paper's program")
       ("passes", po::value<std::string>()->default_value("fixed"), "fixed: every pass of the shear sequence at every angle (a program looping over a fixed sequence), or needed: only the passes the angle needs")
       ("image", po::value<std::string>(), "write the image here (PNG; .exr/.tif for float)")
       ("image-format", po::value<std::string>()->default_value("u8"), "u8, u16 or f32")
@@ -127,6 +128,9 @@ int cmd_render(int argc, char** argv) {
   else if (lfp == "foh") req.local_fast_path = volren::RenderRequest::LocalFastPath::Foh;
   else if (lfp == "yes") req.local_fast_path = volren::RenderRequest::LocalFastPath::Both;
   else throw bad("local-fast-path", lfp, "no, foh or yes");
+  std::string ring = vm["edge-ring"].as<std::string>();
+  if (ring != "auto" && ring != "no") throw bad("edge-ring", ring, "auto or no");
+  req.edge_ring = ring == "auto";
   std::string chk = vm["check"].as<std::string>();
   if (chk != "yes" && chk != "no") throw bad("check", chk, "yes or no");
   req.check_golden = chk == "yes" && !vm.count("no-check");
@@ -175,7 +179,10 @@ int cmd_render(int argc, char** argv) {
   std::cout << "router: " << r["operations"].get<uint64_t>() << " operations, " << r["rounds"].get<uint64_t>() << " rounds (lower bound "
             << r["lower_bound_rounds"].get<uint64_t>() << "), congestion " << r["congestion_cycles"].get<uint64_t>() << " cycles"
             << (rc ? " = " + std::to_string(int(100.0 * r["congestion_cycles"].get<double>() / rc + 0.5)) + "% of router time" : "") << "\n";
-  std::cout << "samples sent " << out.sent << ", dropped outside the screen " << out.dropped << "\n";
+  std::cout << "samples sent " << out.sent << ", dropped outside the screen " << out.dropped;
+  if (out.ring.any())
+    std::cout << "; edge ring " << out.ring.width[0] << "/" << out.ring.width[1] << "/" << out.ring.width[2] << " deep in x/y/z";
+  std::cout << "\n";
   std::cout << "golden model: " << j["render"]["golden"].get<std::string>() << "\n";
   std::cout << "host " << j["host"]["seconds"].get<double>() << " s\n";
   if (vm.count("stats")) {

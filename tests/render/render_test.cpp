@@ -161,6 +161,47 @@ TEST(Render, TheDataWarpOfTheFilterStudy) {
   }
 }
 
+// Data that fills its (not cubic) box, so that trilinear samples up to a voxel outside its faces
+// are not 0: with the edge ring the machine's permutation warp equals an independent backward
+// trilinear resampler bit for bit, edges included, on machines whose PEs hold one or both sides
+// of the ring; without it the samples at the faces are lost.
+TEST(Render, TheEdgeRingKeepsTheSamplesAtTheFaces) {
+  int lost_without = 0;
+  // The thin one is thinner than a subcube in z: the PEs at its low face hold its high side too.
+  for (Int3 dims : {Int3{24, 20, 28}, Int3{24, 20, 3}})
+  for (const char* machine : {"mp1-1k", "mp1-4k"})
+    for (EulerDegrees r : {EulerDegrees{0, 3, 0}, EulerDegrees{30, 0, 0}, EulerDegrees{20, 30, 40}, EulerDegrees{-50, 10, 125}})
+      for (bool ring : {true, false}) {
+        Volume v(dims, SampleType::U8);
+        std::mt19937 rng(7);
+        std::uniform_int_distribution<int> value(150, 200);
+        for (float& x : v.values) x = float(value(rng));
+        ViewSpec spec = default_view(dims, r);
+        RenderRequest req;
+        req.machine = machine;
+        req.volume_data = &v;
+        req.view = &spec;
+        req.warp_data = true;
+        req.edge_ring = ring;
+        req.run.use_systemc = false;
+        req.run.fidelity = Fidelity::Functional;
+        std::ostringstream console;
+        req.run.console = &console;
+        RenderOutcome o = render_on_machine(req);
+        const std::string what = std::to_string(dims[2]) + "-deep volume on " + machine + " at " + name(r) +
+                                 (ring ? " with" : " without") + " the ring";
+        expect_equal(o, what);
+        Volume back = warp_trilinear_backward(v, ViewTransform(spec), Arithmetic::Float32);
+        if (ring) {
+          EXPECT_TRUE(o.ring.any()) << what;
+          EXPECT_EQ(o.warped_alpha.values, back.values) << what;
+        } else if (o.warped_alpha.values != back.values) {
+          ++lost_without;
+        }
+      }
+  EXPECT_GT(lost_without, 0);
+}
+
 TEST(Render, NoCongestionAtZeroDegrees) {
   // The identity permutation: every PE's k-th voxel stays home, the router reaches its bound.
   RenderOutcome o = render("mp1-1k", "phantom:sphere:32", Filter::Foh, {0, 0, 0});

@@ -131,6 +131,51 @@ TEST(Warp, PermutationWarpEqualsBackwardResampling) {
   }
 }
 
+// Data that fills its box: the trilinear reconstruction is non-zero up to a voxel outside the
+// volume, where only lattice points outside it map. With its edge ring the permutation warp again
+// equals backward resampling bit for bit; without it, samples at the faces are lost.
+TEST(Warp, TheEdgeRingKeepsTheSamplesAtTheFaces) {
+  const Int3 d{24, 20, 28};
+  Volume v8(d, SampleType::U8);
+  std::mt19937 rng(11);
+  std::uniform_int_distribution<int> value(150, 200);
+  for (float& f : v8.values) f = float(value(rng));
+  auto nonzero = [](float x) { return x != 0.0f; };
+  std::uniform_real_distribution<double> angle(-180, 180);
+  std::vector<EulerDegrees> views{{0, 3, 0}, {30, 0, 0}, {0, 0, 45}, {0, 89.999, 0}, {90, 0, 0}};
+  for (int i = 0; i < 6; ++i) views.push_back(EulerDegrees{angle(rng), angle(rng), angle(rng)});
+  int lost_without = 0;
+  for (const EulerDegrees& e : views) {
+    ViewTransform view(default_view(d, e));
+    for (ShearSequence s : {ShearSequence::ULUConditioned, ShearSequence::NineShear})
+      for (Arithmetic a : {Arithmetic::Float32, Arithmetic::Fixed8}) {
+        const std::string what = to_string(s) + std::string(" ") + to_string(a) + " at " + std::to_string(e.x) + "," +
+                                 std::to_string(e.y) + "," + std::to_string(e.z);
+        Decomposition dec = decompose_view(view, s);
+        LatticePermutation m(dec, shift_arithmetic(a));
+        EdgeRing ring = edge_ring_for(v8, dec, nonzero);
+        Volume back = warp_trilinear_backward(v8, view, a);
+        EXPECT_EQ(warp_foh(v8, view, m, a, nullptr, ring).values, back.values) << what;
+        if (warp_foh(v8, view, m, a).values != back.values) ++lost_without;
+      }
+  }
+  EXPECT_GT(lost_without, 0);  // the defect the ring cures is real here
+}
+
+// Where the data keeps away from the faces the ring's samples are all 0, so it is not sent.
+TEST(Warp, NoEdgeRingWhereTheDataKeepsAwayFromTheFaces) {
+  const Int3 d{32, 32, 32};
+  auto nonzero = [](float x) { return x != 0.0f; };
+  ViewTransform view(default_view(d, EulerDegrees{20, 30, 40}));
+  Decomposition dec = decompose_view(view, ShearSequence::NineShear);
+  EXPECT_FALSE(edge_ring_for(random_volume(d, SampleType::U8, 3, 8), dec, nonzero).any());
+  EdgeRing full = edge_ring_for(random_volume(d, SampleType::U8, 3, 0), dec, nonzero);
+  for (int a = 0; a < 3; ++a) EXPECT_GE(full.width[a], 1) << a;
+  // The identity moves no coordinate off the lattice: nothing to cover.
+  ViewTransform identity(default_view(d, EulerDegrees{0, 0, 0}));
+  EXPECT_FALSE(edge_ring_for(random_volume(d, SampleType::U8, 3, 0), decompose_view(identity, ShearSequence::NineShear), nonzero).any());
+}
+
 TEST(Warp, ZohTakesTheNearestVoxel) {
   const Int3 d{16, 16, 16};
   Volume v = random_volume(d, SampleType::U16, 5);

@@ -38,7 +38,7 @@ struct MultipassBox {
 };
 
 std::string configuration(const ViewSpec& spec, const Layout& L, const RenderRequest& req, SampleType data,
-                          const MultipassBox& mb) {
+                          const MultipassBox& mb, const EdgeRing& ring = {}) {
   std::ostringstream o;
   auto c = [&](const char* name, long v) { o << "const int " << name << " = " << v << "; "; };
   c("NX", spec.volume_dims[0]); c("NY", spec.volume_dims[1]); c("NZ", spec.volume_dims[2]);
@@ -46,6 +46,7 @@ std::string configuration(const ViewSpec& spec, const Layout& L, const RenderReq
   c("PX", L.px); c("PY", L.py); c("PZ", L.pz);
   c("J", L.j); c("I", L.i); c("K", L.k);
   c("OVL", L.ovl); c("OVH", L.ovh); c("MAXSTEPS", kMaxSteps);
+  c("RX", ring.width[0]); c("RY", ring.width[1]); c("RZ", ring.width[2]);
   c("FIXED8", req.arithmetic == Arithmetic::Fixed8);
   c("FILTER", req.filter == Filter::Zoh ? 1 : req.filter == Filter::Multipass ? 2 : 0);
   c("BX0", mb.box.lo[0]); c("BY0", mb.box.lo[1]); c("BZ0", mb.box.lo[2]);
@@ -438,6 +439,7 @@ RenderOutcome render_on_machine(const RenderRequest& req) {
   opt.permutation = req.sequence;
   opt.transfer = TransferFunction::scaled_for(shape.type);
   opt.headlight = true;
+  opt.edge_ring = req.edge_ring;
   Shading shading = Shading::headlight(view);
 
   Decomposition d = decompose_view(view, opt.permutation);
@@ -473,6 +475,7 @@ RenderOutcome render_on_machine(const RenderRequest& req) {
   if (shape.type == SampleType::F32)
     throw UserError("mpsim render: error: " + req.volume + " holds float samples; the renderer takes 8- or 16-bit data");
   isa::Program prog = compile_renderer(model, configuration(spec, L, req, shape.type, mb), req.optimised);
+  bool measured_overlap = false;
   if (prog.pe_data.size() > model.pe.memory_bytes && req.filter == Filter::Foh) {
     // The guaranteed overlap bounds every view of the sequence; this view's exact footprint,
     // measured in the renderer's own arithmetic, may be smaller and fit. Measuring walks every
@@ -484,6 +487,7 @@ RenderOutcome render_on_machine(const RenderRequest& req) {
     int mo_l = 1, mo_h = 1;
     for (int a = 0; a < 3; ++a) { mo_l = std::max(mo_l, exact.below[a]); mo_h = std::max(mo_h, exact.above[a]); }
     if (mo_l < ovl || mo_h < ovh) {
+      measured_overlap = true;
       ovl = mo_l;
       ovh = mo_h;
       L = make_layout(model, box, req.shorter_axis, req.mapping, ovl, ovh);
@@ -516,6 +520,24 @@ RenderOutcome render_on_machine(const RenderRequest& req) {
     throw UserError("mpsim render: error: --pps golden leaves PPS out of the simulation; it cannot be in the frame (--pps-in-frame yes)");
   check_host_memory(render_host_bytes(model, prog, shape.dims, spec.screen_dims), "rendering " + req.volume + " on " + model.name);
   load();
+  EdgeRing ring;
+  if (req.filter == Filter::Foh && req.edge_ring) {
+    ring = req.warp_data ? edge_ring_for(volume, d, [](float v) { return v != 0.0f; })
+                         : edge_ring_for(volume, d, [&](float v) { return may_be_opaque(opt.transfer, v); });
+    if (ring.any()) {
+      // A measured overlap covered the volume's voxels only; the ring's points need their own.
+      if (measured_overlap) {
+        Overlap exact = measure_trilinear_overlap(view, d, opt.arithmetic, ring.width);
+        for (int a = 0; a < 3; ++a) { ovl = std::max(ovl, exact.below[a]); ovh = std::max(ovh, exact.above[a]); }
+        L = make_layout(model, box, req.shorter_axis, req.mapping, ovl, ovh);
+      }
+      prog = compile_renderer(model, configuration(spec, L, req, shape.type, mb, ring), req.optimised);
+      if (prog.pe_data.size() > model.pe.memory_bytes)
+        throw UserError("mpsim render: error: " + req.volume + " does not fit " + model.name + " with its edge ring: each PE needs " +
+                        std::to_string(prog.pe_data.size()) + " bytes (overlap " + std::to_string(ovl) + "/" + std::to_string(ovh) +
+                        ") and has " + std::to_string(model.pe.memory_bytes) + " (or --edge-ring no, or set pe.memory_bytes)");
+    }
+  }
   Session session(model, prog, req.run);
   Loader ld(session);
   load_inputs(ld, session, L, volume, view, steps, opt, shading);
@@ -538,6 +560,7 @@ RenderOutcome render_on_machine(const RenderRequest& req) {
   out.pps_seconds = ld.get_f64("t_pps");
   out.sent = ld.get_i32("sent");
   out.dropped = ld.get_i32("dropped");
+  out.ring = ring;
   Volume& wa = out.warped_alpha;
   Volume& wi = out.warped_intensity;
   read_results(ld, session, L, spec, req.arithmetic, wa, wi, out.image);
@@ -558,7 +581,7 @@ RenderOutcome render_on_machine(const RenderRequest& req) {
     // The data warp against the golden model's own warps of the data.
     Volume gold = req.filter == Filter::Zoh ? warp_zoh(volume, view, Arithmetic::Float32)
                   : req.filter == Filter::Multipass ? warp_multipass(volume, view, Arithmetic::Float32, opt.multipass)
-                                                    : warp_foh(volume, view, perm, Arithmetic::Float32);
+                                                    : warp_foh(volume, view, perm, Arithmetic::Float32, nullptr, ring);
     out.golden_checked = true;
     out.golden_difference = first_difference("warped data", wa, gold);
     out.golden_equal = out.golden_difference.empty();
@@ -602,6 +625,7 @@ RenderOutcome render_on_machine(const RenderRequest& req) {
       {"pps_seconds", out.pps_seconds},
       {"sent", out.sent},
       {"dropped", out.dropped},
+      {"edge_ring", {ring.width[0], ring.width[1], ring.width[2]}},
       {"golden", out.golden_checked ? (out.golden_equal ? "equal" : "DIFFERENT: " + out.golden_difference) : "not checked"},
       {"image", req.image_path},
   };

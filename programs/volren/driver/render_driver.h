@@ -45,6 +45,9 @@ struct RenderRequest {
   // "router start-up penalty and/or the rule overhead account for the rest of the difference").
   enum class LocalFastPath { None, Foh, Both };
   LocalFastPath local_fast_path = LocalFastPath::None;
+  // The permutation warp also sends the edge ring the data needs (golden.h EdgeRing): the
+  // samples at faces the data reaches. Off: only the volume's voxels, as the paper's program.
+  bool edge_ring = true;
   bool check_golden = true;   // compare with the host golden model
   RunOptions run;             // fidelity, trace, VCD, heat map, SystemC or plain, console
   // Programmatic use (the filter-error study): a volume and a view given in memory instead of
@@ -60,6 +63,7 @@ struct RenderRequest {
 struct RenderOutcome {
   double frame_seconds = 0, warp_seconds = 0, pps_seconds = 0;  // the program's dpuTimer figures
   int64_t sent = 0, dropped = 0;
+  EdgeRing ring;  // the permutation warp's
   bool golden_checked = false, golden_equal = false;
   std::string golden_difference;  // the first difference, when not equal
   Layout layout;

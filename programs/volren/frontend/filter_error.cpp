@@ -182,7 +182,8 @@ RayError filter_error(ErrorFilter filter, PhantomKind kind, int n, const EulerDe
       } else {
         const Decomposition d = decompose_view(view, ShearSequence::ULUConditioned);
         const LatticePermutation m(d, ShiftArithmetic::Float32);
-        resampled = warp_foh(volume, view, m, Arithmetic::Float32);
+        const EdgeRing ring = edge_ring_for(volume, d, [](float v) { return v != 0.0f; });
+        resampled = warp_foh(volume, view, m, Arithmetic::Float32, nullptr, ring);
       }
       break;
     case ErrorFilter::Multipass:

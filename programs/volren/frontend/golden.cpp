@@ -142,8 +142,37 @@ int32_t trilinear_fixed(const Volume& v, const std::array<int32_t, 3>& p) {
   return lerp_fixed(c0, c1, fz);
 }
 
+EdgeRing edge_ring_for(const Volume& data, const Decomposition& d, const std::function<bool(float)>& visible) {
+  // The box of the visible voxels, in one pass.
+  const Int3 n = data.dims;
+  Int3 lo = n, hi{-1, -1, -1};
+  for (int32_t z = 0; z < n[2]; ++z)
+    for (int32_t y = 0; y < n[1]; ++y)
+      for (int32_t x = 0; x < n[0]; ++x)
+        if (visible(data.at(x, y, z))) {
+          const int32_t p[3] = {x, y, z};
+          for (int a = 0; a < 3; ++a) {
+            lo[a] = std::min(lo[a], p[a]);
+            hi[a] = std::max(hi[a], p[a]);
+          }
+        }
+  const Neighbourhood c = neighbourhood_bound(d, false);
+  EdgeRing ring;
+  for (int a = 0; a < 3; ++a) {
+    // Where no rounding moves this axis's coordinates, they stay integers: no ring.
+    if (hi[a] < 0 || c.max_abs[a] == 0) continue;
+    const int32_t width = 1 + static_cast<int32_t>(std::floor(c.max_abs[a] + kOverlapSlack));
+    // A ring point's footprint reaches at most `width` voxels into the volume (one more kept
+    // for the renderer's arithmetic).
+    if (lo[a] <= width || hi[a] >= n[a] - 1 - width) ring.width[a] = width;
+  }
+  return ring;
+}
+
+bool may_be_opaque(const TransferFunction& tf, float density) { return tf.density.evaluate(density) != 0.0f; }
+
 Volume warp_foh(const Volume& src, const ViewTransform& view, const LatticePermutation& m,
-                Arithmetic arith, WarpStats* stats) {
+                Arithmetic arith, WarpStats* stats, const EdgeRing& ring) {
   require_integer_data(src, arith);
   if (m.arithmetic() != shift_arithmetic(arith))
     throw std::invalid_argument("the permutation's shift arithmetic does not match the renderer's");
@@ -151,43 +180,52 @@ Volume warp_foh(const Volume& src, const ViewTransform& view, const LatticePermu
   if (n != view.spec().volume_dims) throw std::invalid_argument("volume and view dimensions differ");
   Volume out = like(view.spec().screen_dims, output_type(src, arith));
   WarpStats local;
-  // One z-slab of destinations at a time, computed over the slab as the PE array would.
-  const size_t slab = size_t(n[0]) * n[1];
+  const Int3 r = ring.width;
+  // One z-slab of lattice points at a time, computed over the slab as the PE array would.
+  const int32_t wx = n[0] + 2 * r[0], wy = n[1] + 2 * r[1];
+  const size_t slab = size_t(wx) * wy;
   std::vector<int32_t> dx(slab), dy(slab), dz(slab);
-  for (int32_t z = 0; z < n[2]; ++z) {
+  for (int32_t z = -r[2]; z < n[2] + r[2]; ++z) {
     size_t k = 0;
-    for (int32_t y = 0; y < n[1]; ++y)
-      for (int32_t x = 0; x < n[0]; ++x, ++k) {
+    for (int32_t y = -r[1]; y < n[1] + r[1]; ++y)
+      for (int32_t x = -r[0]; x < n[0] + r[0]; ++x, ++k) {
         dx[k] = x;
         dy[k] = y;
         dz[k] = z;
       }
     m.apply(dx.data(), dy.data(), dz.data(), slab);
     k = 0;
-    for (int32_t y = 0; y < n[1]; ++y)
-      for (int32_t x = 0; x < n[0]; ++x, ++k) {
+    for (int32_t y = -r[1]; y < n[1] + r[1]; ++y)
+      for (int32_t x = -r[0]; x < n[0] + r[0]; ++x, ++k) {
+        const bool in_ring = !src.inside(x, y, z);
         const Int3 dest{dx[k], dy[k], dz[k]};
         if (!view.in_screen(dest)) {
-          ++local.dropped;
+          if (!in_ring) ++local.dropped;
           continue;
         }
-        ++local.sent;
         int32_t base[3];
         float value;
         if (arith == Arithmetic::Float32) {
           const Float3 p = view.reconstruct_f32(dest);
-          value = trilinear_f32(src, p);
           for (int a = 0; a < 3; ++a) base[a] = static_cast<int32_t>(std::floor(p[a]));
+          value = trilinear_f32(src, p);
         } else {
           const auto p = view.reconstruct_q16(dest);
-          value = static_cast<float>(trilinear_fixed(src, p));
           for (int a = 0; a < 3; ++a) base[a] = p[a] >> kPointFractionBits;
+          value = static_cast<float>(trilinear_fixed(src, p));
         }
-        const int32_t own[3] = {x, y, z};
-        for (int a = 0; a < 3; ++a) {
-          local.footprint.below[a] = std::max(local.footprint.below[a], own[a] - base[a]);
-          local.footprint.above[a] = std::max(local.footprint.above[a], base[a] + 1 - own[a]);
+        if (in_ring) {
+          bool touches = true;
+          for (int a = 0; a < 3; ++a) touches = touches && base[a] >= -1 && base[a] < n[a];
+          if (!touches) continue;
+        } else {
+          const int32_t own[3] = {x, y, z};
+          for (int a = 0; a < 3; ++a) {
+            local.footprint.below[a] = std::max(local.footprint.below[a], own[a] - base[a]);
+            local.footprint.above[a] = std::max(local.footprint.above[a], base[a] + 1 - own[a]);
+          }
         }
+        ++local.sent;
         out.ref(dest[0], dest[1], dest[2]) = value;
       }
   }
@@ -563,8 +601,12 @@ Frame render(const Volume& density, const ViewSpec& spec, const RenderOptions& o
     case Filter::Foh: {
       f.decomposition = decompose_view(view, o.permutation);
       LatticePermutation m(f.decomposition, shift_arithmetic(o.arithmetic));
-      f.warped_alpha = warp_foh(f.shaded.alpha, view, m, o.arithmetic, &f.stats);
-      f.warped_intensity = warp_foh(f.shaded.intensity, view, m, o.arithmetic);
+      EdgeRing ring;
+      if (o.edge_ring)
+        ring = edge_ring_for(density, f.decomposition, [&](float v) { return may_be_opaque(o.transfer, v); });
+      f.ring = ring;
+      f.warped_alpha = warp_foh(f.shaded.alpha, view, m, o.arithmetic, &f.stats, ring);
+      f.warped_intensity = warp_foh(f.shaded.intensity, view, m, o.arithmetic, nullptr, ring);
       break;
     }
     case Filter::Zoh:

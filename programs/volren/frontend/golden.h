@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -78,10 +79,31 @@ inline int32_t lerp_fixed(int32_t a, int32_t b, int32_t f8) {
   return a + (((b - a) * f8 + (1 << (kWeightBits - 1))) >> kWeightBits);
 }
 
+// The edge ring. The trilinear reconstruction of data that reaches the volume's faces is non-zero
+// up to one voxel outside them, at screen samples that M maps from lattice points outside the
+// volume. The permutation warp then also sends the points of a ring around the volume, width[a]
+// deep on both sides of axis a (0: none); a ring point sends only if the footprint of its
+// reconstruction point touches the volume (floor(T^-1 p') in [-1, n - 1] on every axis), where
+// its sample can be non-zero.
+struct EdgeRing {
+  Int3 width{0, 0, 0};
+  bool any() const { return width[0] > 0 || width[1] > 0 || width[2] > 0; }
+};
+// The ring a rotation needs: on axis a, 1 + floor(C_a) deep (C_a: neighbourhood_bound's reach,
+// so that every screen sample whose footprint touches the volume has its preimage inside the
+// ring), where `visible` holds for some voxel of `data` that near a face of that axis; 0 elsewhere
+// (the ring's samples there are all 0). `visible` says whether a voxel's value can give a
+// non-zero opacity.
+EdgeRing edge_ring_for(const Volume& data, const Decomposition& d, const std::function<bool(float)>& visible);
+// Whether a density can give a voxel non-zero opacity under `tf` (opacity is the density ramp's
+// value times the gradient ramp's).
+bool may_be_opaque(const TransferFunction& tf, float density);
+
 // FOH, the permutation warp: every object voxel q computes p' = M(q); if p' is in the screen box
-// it resamples at T^-1(p') and writes screen[p']. Screen samples no voxel maps to stay 0.
+// it resamples at T^-1(p') and writes screen[p']. Screen samples no voxel maps to stay 0. The
+// points of `ring` are sent too (see EdgeRing); `stats` counts them as sent, never as dropped.
 Volume warp_foh(const Volume& src, const ViewTransform& view, const LatticePermutation& m,
-                Arithmetic arithmetic, WarpStats* stats = nullptr);
+                Arithmetic arithmetic, WarpStats* stats = nullptr, const EdgeRing& ring = {});
 // Backward trilinear: every screen sample resamples at T^-1(p') (no permutation; a reference).
 Volume warp_trilinear_backward(const Volume& src, const ViewTransform& view, Arithmetic arithmetic);
 // ZOH, backward: every screen sample takes the voxel nearest T^-1(p'), floor(p + 1/2) per axis,
@@ -159,6 +181,9 @@ struct RenderOptions {
   bool headlight = true;  // derive Shading's light and eye from the view
   Shading shading;
   MultipassOptions multipass;
+  // The permutation warp sends the edge ring the data needs (edge_ring_for); false: only the
+  // volume's own voxels, as the paper's program did.
+  bool edge_ring = true;
 };
 
 struct Frame {
@@ -167,6 +192,7 @@ struct Frame {
   Volume warped_alpha, warped_intensity;
   WarpStats stats;
   Decomposition decomposition;
+  EdgeRing ring;  // the permutation warp's
 };
 Frame render(const Volume& density, const ViewSpec& view, const RenderOptions& options);
 

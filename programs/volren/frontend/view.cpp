@@ -143,13 +143,13 @@ Decomposition decompose_view(const ViewTransform& view, ShearSequence sequence) 
 }
 
 Overlap measure_trilinear_overlap(const ViewTransform& view, const Decomposition& d,
-                                  Arithmetic arithmetic) {
+                                  Arithmetic arithmetic, const Int3& ring) {
   LatticePermutation m(d, shift_arithmetic(arithmetic));
   Overlap o;
   const Int3 n = view.spec().volume_dims;
-  for (int32_t z = 0; z < n[2]; ++z)
-    for (int32_t y = 0; y < n[1]; ++y)
-      for (int32_t x = 0; x < n[0]; ++x) {
+  for (int32_t z = -ring[2]; z < n[2] + ring[2]; ++z)
+    for (int32_t y = -ring[1]; y < n[1] + ring[1]; ++y)
+      for (int32_t x = -ring[0]; x < n[0] + ring[0]; ++x) {
         const Int3 p{x, y, z};
         const Int3 q = m.apply(p);
         int32_t base[3];

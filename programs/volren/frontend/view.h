@@ -90,8 +90,9 @@ class ViewTransform {
 Decomposition decompose_view(const ViewTransform& view, ShearSequence sequence);
 
 // The overlap a PE needs, measured exactly in the renderer's arithmetic: for every object voxel
-// p, the trilinear footprint of T^-1(M p) (reconstruct_f32 or _q16) relative to p.
+// p, the trilinear footprint of T^-1(M p) (reconstruct_f32 or _q16) relative to p; with `ring`,
+// also for the lattice points that many deep around the volume on each axis.
 Overlap measure_trilinear_overlap(const ViewTransform& view, const Decomposition& d,
-                                  Arithmetic arithmetic);
+                                  Arithmetic arithmetic, const Int3& ring = Int3{0, 0, 0});
 
 }  // namespace mpsim::volren
