@@ -4,14 +4,16 @@
 # paper's 128^3 figures, rendered with the permutation warp (trilinear) under the readings the
 # report times the paper's tables with (mpsim render's defaults), so that the figures printed
 # beside the paper's compare like with like; a second frame at 0 degrees gives the paper's
-# congestion measure, (T(view) - T(0)) / T(view).
+# congestion measure, (T(view) - T(0)) / T(view). The head fills its box in x and y, where the
+# edge ring would add the samples at its faces and, on the SIMD array, double the warp's time; the
+# paper's program had no ring, so the demo leaves it out (--edge-ring no).
 set -euo pipefail
 build=${1:-build}
 mpsim="$build/sim/cli/mpsim"
 out=out
 mkdir -p "$out"
 view="-20,-40,0"
-common=(--machine mp1-16k --volume head@pad:128 --filter foh --quantum 100000)
+common=(--machine mp1-16k --volume head@pad:128 --filter foh --edge-ring no --quantum 100000)
 
 echo "== mpsim render ${common[*]} --rotate $view --image $out/head.png"
 "$mpsim" render "${common[@]}" --rotate "$view" --image "$out/head.png" --stats "$out/head.json"
