@@ -221,36 +221,36 @@ class OpenQuestions(unittest.TestCase):
 
     def setUp(self):
         from mpsim_report.declare import Switch
-        from mpsim_report.report import Report
-        self.Report, self.Switch = Report, Switch
+        from mpsim_report.sections import switches
+        self.switches, self.Switch = switches, Switch
 
     def test_congestion_gap_is_the_mean_distance_from_the_paper(self):
         # (T - T0) / T = 50% and 20% against the paper's 40% and 30%: 10 points each way.
         times = {("zoh", "x", 0): 1.0, ("zoh", "x", 40): 2.0, ("zoh", "y", 40): 1.25}
         published = {("zoh", "x", 40): 0.40, ("zoh", "y", 40): 0.30}
-        self.assertAlmostEqual(self.Report.congestion_gap(times, published), 10.0)
-        self.assertIsNone(self.Report.congestion_gap({("zoh", "x", 40): 2.0}, published))  # no 0-degree cell
+        self.assertAlmostEqual(self.switches.congestion_gap(times, published), 10.0)
+        self.assertIsNone(self.switches.congestion_gap({("zoh", "x", 40): 2.0}, published))  # no 0-degree cell
 
     def test_spread_and_error(self):
         times = {("foh", "x", 80): 0.5, ("foh", "y", 80): 0.6, ("foh", "z", 80): 0.55, ("foh", "x", 40): 9.0}
-        self.assertAlmostEqual(self.Report.axis_spread(times)["foh"], 0.1)
-        self.assertAlmostEqual(self.Report.mean_error({("foh", "x", 80): 0.55}, {("foh", "x", 80): 0.5}), 10.0)
-        spread = self.Report.axis_spread(paper.table4())
+        self.assertAlmostEqual(self.switches.axis_spread(times)["foh"], 0.1)
+        self.assertAlmostEqual(self.switches.mean_error({("foh", "x", 80): 0.55}, {("foh", "x", 80): 0.5}), 10.0)
+        spread = self.switches.axis_spread(paper.table4())
         self.assertAlmostEqual(spread["foh"], 0.607 - 0.533)
         self.assertAlmostEqual(spread["zoh"], 0.253 - 0.237)
 
     def test_the_text_decides_where_it_speaks(self):
         sw = self.Switch("q", "opt", ("a", "b"), default="a", question="?", evidence='a: "the text"')
-        lines = self.Report.switch_argument(sw, {"a": (8.0, 5.0), "b": (6.0, 4.0)})
+        lines = self.switches.switch_argument(sw, {"a": (8.0, 5.0), "b": (6.0, 4.0)})
         self.assertIn("`b`, by 2.0 points of error, which the text outweighs", lines[-1])
-        lines = self.Report.switch_argument(sw, {"a": (5.0, 5.0), "b": (6.0, 4.0)})
+        lines = self.switches.switch_argument(sw, {"a": (5.0, 5.0), "b": (6.0, 4.0)})
         self.assertTrue(lines[-1].endswith("the timing agrees."))
 
     def test_a_silent_text_leaves_a_disagreeing_timing_open(self):
         sw = self.Switch("q", "opt", ("a", "b"), default="a", question="?", evidence="silent; the timing is the evidence")
-        self.assertIn("an open question", self.Report.switch_argument(sw, {"a": (5.0, 5.0), "b": (6.0, 4.0)})[-1])
-        self.assertIn("favours it on both counts", self.Report.switch_argument(sw, {"a": (5.0, 3.0), "b": (6.0, 4.0)})[-1])
-        self.assertIn("no calibrated cells", self.Report.switch_argument(sw, {"a": (None, None)})[-1])
+        self.assertIn("an open question", self.switches.switch_argument(sw, {"a": (5.0, 5.0), "b": (6.0, 4.0)})[-1])
+        self.assertIn("favours it on both counts", self.switches.switch_argument(sw, {"a": (5.0, 3.0), "b": (6.0, 4.0)})[-1])
+        self.assertIn("no calibrated cells", self.switches.switch_argument(sw, {"a": (None, None)})[-1])
 
 
 class Determinism(unittest.TestCase):

@@ -6,9 +6,9 @@ from __future__ import annotations
 
 from statistics import mean
 
-from . import analysis, charts, paper
-from .measures import timing_of
-from .report import md_table, num, pct
+from .. import analysis, charts, paper
+from ..measures import timing_of
+from ..markdown import md_table, num, pct
 
 TABLE7_TARGET_PERCENT = 10.0   # each mean within this of the paper's
 UNCALIBRATED_TARGET_PERCENT = 15.0  # Tables IV and V as derived: the structure carries the model
