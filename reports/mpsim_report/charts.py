@@ -201,13 +201,15 @@ def stacked_bars(path, categories: list, stacks: dict, title: str, ylabel: str) 
 def max_error_vs_angle(path, series: dict, paper_angle: float, paper_max: dict, title: str) -> str:
     """Figures 7/8: series[(filter, object)] = [(angle, max error)]; paper's Table III maxima marked."""
     objects = sorted({o for _, o in series})
-    fig, axs = plt.subplots(1, max(1, len(objects)), figsize=WIDE, squeeze=False)
+    # Constrained layout: each panel's y label clears its neighbour's tick labels.
+    fig, axs = plt.subplots(1, max(1, len(objects)), figsize=WIDE, squeeze=False, layout="constrained")
     for ax, o in zip(axs[0], objects):
         for (f, obj), pts in sorted(series.items()):
             if obj == o and pts:
-                ax.plot(*zip(*sorted(pts)), "-", color=FILTER_COLOURS.get(f), label=f)
+                ax.plot(*zip(*sorted(pts)), "-", color=FILTER_COLOURS.get(f), label=f"{f}: measured")
                 if (f, o) in paper_max:
-                    ax.plot([paper_angle], [paper_max[(f, o)]], "o", color=FILTER_COLOURS.get(f), fillstyle="none")
+                    ax.plot([paper_angle], [paper_max[(f, o)]], "o", color=FILTER_COLOURS.get(f), fillstyle="none",
+                            label=f"{f}: paper (Table III, {paper_angle:g} degrees)")
         ax.set_title(o)
         ax.set_xlabel("rotation about all axes (degrees)")
         ax.set_ylabel("maximum absolute summed error")

@@ -54,7 +54,7 @@ def section_quality(rep):
             series[(f, o)] = [(a, r["max"]) for a, r in quality.diagonal(q["rows"], f, o).items()]
     name = charts.max_error_vs_angle(rep.fig_dir / "figures7_8_max_error.png", series, quality.TABLE3_ANGLE,
                                      {k: v["max"] for k, v in t3.items()}, "Maximum error against angle")
-    rep.figure(name, "maximum error against angle")
+    rep.figure(name, "maximum error against angle; circles: the paper's Table III maxima")
     times = mean_frame_at_128(rep)
     pts = [(f, o, err, times[f]) for (f, o), err in t["table2"].items() if f in times]
     if pts:
