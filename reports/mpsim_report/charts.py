@@ -133,29 +133,33 @@ def time_vs_quality(path, points: list, title: str) -> str:
     return save(fig, path)
 
 
-def tornado(path, rows: list, base: float, title: str, percent: float) -> str:
-    """rows: [(label, low time, high time)], largest swing first; bars relative to base (%).
-    Labels starting 'switch ' are another reading of an open question (one bar, its own colour)."""
-    rows = rows[:TORNADO_BARS][::-1]
-    fig, ax = plt.subplots(figsize=(8.0, 0.32 * len(rows) + 1.4))
-    labelled = set()
-
-    def bar(i, width, colour, legend):
-        ax.barh(i, width, color=colour, label=None if legend in labelled else legend)
-        labelled.add(legend)
-    for i, (label, low, high) in enumerate(rows):
-        lo, hi = 100.0 * (low - base) / base, 100.0 * (high - base) / base
-        if label.startswith("switch "):
-            bar(i, hi, "tab:grey", "another reading (simulated)")
+def tornado(path, parameters: list, readings: list, base: float, title: str, percent: float) -> str:
+    """parameters: [(label, low time, high time)], a cost parameter at -percent and +percent;
+    readings: [(label, time)], another reading of an open question (simulated); each list largest
+    change first, bars relative to base (%). The readings get a panel and a scale of their own: a
+    reading changes the program, and its change can be many times a parameter's, which on one axis
+    flattens every parameter bar."""
+    panels = [(rows[:TORNADO_BARS], kind) for rows, kind in ((parameters, "parameters"), (readings, "readings")) if rows]
+    height = max(len(rows) for rows, _ in panels)
+    fig, axs = plt.subplots(1, len(panels), figsize=(8.0 if len(panels) == 1 else 12.0, 0.32 * height + 1.6),
+                            squeeze=False, layout="constrained")
+    for ax, (rows, kind) in zip(axs[0], panels):
+        # Largest at the top, at the same heights in both panels, so bars have one thickness.
+        ys = [height - 1 - i for i in range(len(rows))]
+        if kind == "parameters":
+            ax.barh(ys, [100.0 * (low - base) / base for _, low, _ in rows], color="tab:blue", label=f"-{percent:g}%")
+            ax.barh(ys, [100.0 * (high - base) / base for _, _, high in rows], color="tab:red", label=f"+{percent:g}%")
+            ax.set_title(f"cost parameters, each at -{percent:g}% and +{percent:g}%", fontsize=9)
         else:
-            bar(i, lo, "tab:blue", f"-{percent:g}%")
-            bar(i, hi, "tab:red", f"+{percent:g}%")
-    ax.set_yticks(range(len(rows)))
-    ax.set_yticklabels([r[0] for r in rows], fontsize=7)
-    ax.axvline(0, color="black", linewidth=0.8)
-    ax.set_xlabel("change of the time (%)")
-    ax.set_title(title)
-    ax.legend(fontsize=7)
+            ax.barh(ys, [100.0 * (t - base) / base for _, t in rows], color="tab:grey", label="another reading (simulated)")
+            ax.set_title("the open questions' other readings (simulated; own scale)", fontsize=9)
+        ax.set_yticks(ys)
+        ax.set_yticklabels([r[0] for r in rows], fontsize=7)
+        ax.set_ylim(-0.6, height - 0.4)
+        ax.axvline(0, color="black", linewidth=0.8)
+        ax.set_xlabel("change of the time (%)")
+        ax.legend(fontsize=7)
+    fig.suptitle(title)
     return save(fig, path)
 
 

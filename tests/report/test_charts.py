@@ -31,6 +31,28 @@ def markers(ax) -> list:
     return [line for line in ax.get_lines() if line.get_marker() not in (None, "None", "", " ")]
 
 
+class Tornado(unittest.TestCase):
+    BASE = 1.0
+    PARAMETERS = [("cost.pe.f32_add", 0.9, 1.1), ("router.cycles_per_bit", 0.97, 1.03)]
+    READINGS = [("switch pps-in-frame=yes", 7.0), ("switch arith=fixed8", 0.8)]
+
+    def test_readings_have_a_panel_and_a_scale_of_their_own(self):
+        with Drawn() as d:
+            charts.tornado(Path("t.png"), self.PARAMETERS, self.READINGS, self.BASE, "t", 20)
+        params, readings = d.figures[0].axes
+        self.assertEqual([t.get_text() for t in params.get_yticklabels()], ["cost.pe.f32_add", "router.cycles_per_bit"])
+        self.assertEqual([t.get_text() for t in readings.get_yticklabels()],
+                         ["switch pps-in-frame=yes", "switch arith=fixed8"])
+        # +600% of a reading must not set the parameters' axis, which spans about +-10%.
+        self.assertLess(params.get_xlim()[1], 20)
+        self.assertGreater(readings.get_xlim()[1], 500)
+
+    def test_without_readings_one_panel(self):
+        with Drawn() as d:
+            charts.tornado(Path("t.png"), self.PARAMETERS, [], self.BASE, "t", 20)
+        self.assertEqual(len(d.figures[0].axes), 1)
+
+
 class MaxError(unittest.TestCase):
     def test_the_legend_names_every_marker(self):
         series = {(f, o): [(5, 10.0 * i + 1), (45, 10.0 * i + 2)]

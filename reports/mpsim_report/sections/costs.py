@@ -69,13 +69,7 @@ def section_sensitivity(rep):
             moving = [r for r in rows if r["swing"] > 0]
             alternatives = switch_alternatives(rep, p.cell, sens.measure)
             rep.add(f"Base: `{base_name}` ({sens.measure}: {s(t0)} s).", "")
-            if moving or alternatives:
-                bars = sorted([(r["key"], r["low"], r["high"]) for r in moving]
-                              + [(label, t0, t) for label, t in alternatives],
-                              key=lambda b: (-abs(b[2] - b[1]), b[0]))
-                name = charts.tornado(rep.fig_dir / f"tornado_{sens.name}_{tag}.png", bars, t0,
-                                      f"Sensitivity: {' '.join(str(v) for v in p.labels.values())}", sens.percent)
-                rep.figure(name, "tornado chart")
+            tornado_figure(rep, sens, p, tag, t0, moving, alternatives)
             if alternatives:
                 rep.add("The open questions' other readings, simulated at the same view (one-sided bars): "
                         + ", ".join(f"{label} {pct(100 * (t - t0) / t0)}" for label, t in alternatives) + ".", "")
@@ -93,6 +87,23 @@ def section_sensitivity(rep):
         write_csv(rep.data_dir / f"sensitivity_{sens.name}.csv",
                   ["cell", "parameter", "value", "base_s", "low_s", "high_s", "low_change_percent",
                    "high_change_percent", "slope_s_per_unit", "linear"], csv_rows)
+
+
+def tornado_figure(rep, sens, point, tag, t0, moving, alternatives):
+    """The tornado of one base cell: the parameters that move its time, and beside them the open
+    questions' readings that do (the default's own cell is among the readings, unchanged)."""
+    parameters = sorted([(r["key"], r["low"], r["high"]) for r in moving], key=lambda b: (-abs(b[2] - b[1]), b[0]))
+    readings = sorted([a for a in alternatives if a[1] != t0], key=lambda a: (-abs(a[1] - t0), a[0]))
+    if not parameters and not readings:
+        return
+    name = charts.tornado(rep.fig_dir / f"tornado_{sens.name}_{tag}.png", parameters, readings, t0,
+                          f"Sensitivity: {' '.join(str(v) for v in point.labels.values())}", sens.percent)
+    left = f"the cost parameters at -{sens.percent:g}% and +{sens.percent:g}%"
+    right = "the open questions' other readings"
+    if parameters and readings:
+        rep.figure(name, f"tornado chart: {left} (left) and {right} (right), each panel on its own scale")
+    else:
+        rep.figure(name, f"tornado chart: {left if parameters else right}")
 
 
 def counted_areas(figures) -> dict:
