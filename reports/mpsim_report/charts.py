@@ -187,18 +187,57 @@ def correlation(path, groups: dict, stats: dict, title: str) -> str:
     return save(fig, path)
 
 
-def stacked_bars(path, categories: list, stacks: dict, title: str, ylabel: str) -> str:
-    """stacks[part] = [value per category], in the order given."""
+def stacked_bars(path, categories: list, stacks: dict, title: str, ylabel: str, share: bool = False,
+                 unit: str = "s") -> str:
+    """stacks[part] = [value per category], in the order given. share: each bar scaled to 100%,
+    its total (in unit) beside its name, for categories whose totals differ so much that on one
+    linear axis only the largest would show."""
     fig, ax = plt.subplots(figsize=(max(6.0, 0.55 * len(categories) + 2.5), 4.8))
+    totals = [sum(v[i] for v in stacks.values()) for i in range(len(categories))]
     bottom = [0.0] * len(categories)
     for part, values in stacks.items():
+        if share:
+            values = [100.0 * v / t if t else 0.0 for v, t in zip(values, totals)]
         ax.bar(range(len(categories)), values, bottom=bottom, label=part)
         bottom = [b + v for b, v in zip(bottom, values)]
     ax.set_xticks(range(len(categories)))
-    ax.set_xticklabels(categories, rotation=35, ha="right", fontsize=7)
-    ax.set_ylabel(ylabel)
+    if share:
+        ax.set_xticklabels([f"{c} ({t:.3g} {unit})" for c, t in zip(categories, totals)], rotation=35, ha="right", fontsize=7)
+        ax.set_ylabel("share of the bar's total (%), 100%-stacked")
+        ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.0, 1.0))  # a full bar leaves no room inside
+    else:
+        ax.set_xticklabels(categories, rotation=35, ha="right", fontsize=7)
+        ax.set_ylabel(ylabel)
+        ax.legend(fontsize=7)
     ax.set_title(title)
-    ax.legend(fontsize=7)
+    return save(fig, path)
+
+
+def grouped_bars_log(path, categories: list, stacks: dict, title: str, ylabel: str) -> str:
+    """stacks[part] = [value per category], in the order given: each category's non-zero parts side
+    by side on a log scale. Not stacked: on a log axis a stacked segment's height would not be its
+    value. For categories whose totals span decades, where a linear axis shows only the largest."""
+    parts = list(stacks)
+    colours = {part: f"C{i % 10}" for i, part in enumerate(parts)}
+    fig, ax = plt.subplots(figsize=(max(6.0, 0.8 * len(categories) + 2.5), 4.8))
+    labelled = set()
+    for i in range(len(categories)):
+        present = [p for p in parts if stacks[p][i] > 0]
+        width = 0.8 / max(1, len(present))
+        for j, part in enumerate(present):
+            x = i - 0.4 + width * (j + 0.5)
+            ax.bar(x, stacks[part][i], width=width, color=colours[part],
+                   label=None if part in labelled else part)
+            labelled.add(part)
+    ax.set_yscale("log")
+    ax.set_ylabel(f"{ylabel} (log scale)")
+    ax.set_xticks(range(len(categories)))
+    ax.set_xticklabels(categories, rotation=35, ha="right", fontsize=7)
+    ax.set_title(title)
+    handles, labels = ax.get_legend_handles_labels()
+    order = sorted(range(len(labels)), key=lambda k: parts.index(labels[k]))
+    ax.legend([handles[k] for k in order], [labels[k] for k in order], fontsize=7, loc="upper left",
+              bbox_to_anchor=(1.0, 1.0))
     return save(fig, path)
 
 

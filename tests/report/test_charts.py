@@ -67,5 +67,35 @@ class MaxError(unittest.TestCase):
                 self.assertIn(line.get_label(), named)
 
 
+class ExampleBars(unittest.TestCase):
+    CATEGORIES = ["reduce", "router_hotspot"]
+    STACKS = {"router": [0.0, 0.09], "global": [4e-5, 0.0], "pe_alu": [1e-6, 1e-3]}
+
+    def test_shares_fill_every_bar_and_name_its_total(self):
+        with Drawn() as d:
+            charts.stacked_bars(Path("a.png"), self.CATEGORIES, self.STACKS, "a", "seconds", share=True)
+        ax = d.figures[0].axes[0]
+        tops = {}
+        for bar in ax.patches:
+            x = round(bar.get_x() + bar.get_width() / 2)
+            tops[x] = max(tops.get(x, 0.0), bar.get_y() + bar.get_height())
+        self.assertEqual([round(tops[i], 9) for i in range(2)], [100.0, 100.0])
+        self.assertEqual([t.get_text() for t in ax.get_xticklabels()], ["reduce (4.1e-05 s)", "router_hotspot (0.091 s)"])
+
+    def test_log_bars_are_side_by_side_not_stacked(self):
+        with Drawn() as d:
+            charts.grouped_bars_log(Path("p.png"), self.CATEGORIES, self.STACKS, "p", "seconds")
+        ax = d.figures[0].axes[0]
+        self.assertEqual(ax.get_yscale(), "log")
+        heights = sorted(bar.get_height() for bar in ax.patches)
+        self.assertEqual(heights, sorted(v for vs in self.STACKS.values() for v in vs if v > 0))
+        self.assertEqual({t.get_text() for t in ax.get_legend().get_texts()}, set(self.STACKS))
+
+    def test_linear_bars_unchanged(self):
+        with tempfile.TemporaryDirectory() as t:
+            name = charts.stacked_bars(Path(t) / "l.png", self.CATEGORIES, self.STACKS, "l", "seconds")
+            self.assertTrue((Path(t) / name).is_file())
+
+
 if __name__ == "__main__":
     unittest.main()

@@ -23,10 +23,14 @@ def section_time_goes(rep):
         rep.note_if_empty("table4", "Render cells")
     ex = [p for p in rep.res.ok_points("examples") if p.label("machine") == "mp1-16k" and p.label("fidelity") == "cycle"]
     if ex:
-        time_goes_bars(rep, "examples", ex, lambda p: Path(p.label("program")).stem, "example programs, mp1-16k")
+        # Their totals span decades (one program is most of the sum): on a linear axis only it shows.
+        time_goes_bars(rep, "examples", ex, lambda p: Path(p.label("program")).stem, "example programs, mp1-16k",
+                       spread=True)
 
 
-def time_goes_bars(rep, tag, pts, label, what):
+def time_goes_bars(rep, tag, pts, label, what, spread=False):
+    """Cycles by phase and by area, stacked in seconds; spread: phases side by side on a log scale
+    and areas as 100%-stacked shares, for cells whose totals differ by orders of magnitude."""
     pts = sorted(pts, key=label)
     cats = [label(p) for p in pts]
     clock = [rep.fig(p)["clock_hz"] for p in pts]
@@ -35,15 +39,23 @@ def time_goes_bars(rep, tag, pts, label, what):
     by_phase = {n: [rep.fig(p)["phases"].get(n, 0) / c for p, c in zip(pts, clock)] for n in phase_names}
     areas = [counted_areas(rep.fig(p)) for p in pts]
     by_area = {a: [ar.get(a, 0) / c for ar, c in zip(areas, clock)] for a in AREAS}
-    n1 = charts.stacked_bars(rep.fig_dir / f"time_by_phase_{tag}.png", cats, by_phase, f"Time by phase: {what}", "seconds")
-    n2 = charts.stacked_bars(rep.fig_dir / f"time_by_area_{tag}.png", cats, by_area, f"Time by area: {what}", "seconds")
+    phase_path, area_path = rep.fig_dir / f"time_by_phase_{tag}.png", rep.fig_dir / f"time_by_area_{tag}.png"
+    if spread:
+        n1 = charts.grouped_bars_log(phase_path, cats, by_phase, f"Time by phase: {what}", "seconds")
+        n2 = charts.stacked_bars(area_path, cats, by_area, f"Time by area: {what}", "seconds", share=True)
+        alt1 = "time by phase, log scale (each program's phases side by side)"
+        alt2 = "time by area, 100%-stacked (each program's total time beside its name)"
+    else:
+        n1 = charts.stacked_bars(phase_path, cats, by_phase, f"Time by phase: {what}", "seconds")
+        n2 = charts.stacked_bars(area_path, cats, by_area, f"Time by area: {what}", "seconds")
+        alt1, alt2 = "time by phase", "time by area"
     rows = [[c] + [pct(100.0 * ar.get(a, 0) / sum(ar.values()), False) if sum(ar.values()) else "-" for a in AREAS]
             for c, ar in zip(cats, areas)]
     scope = "the timed frame's phases" if tag == "render" else "the whole run"
     rep.add(f"Share of the cycles by area ({what}; {scope}):", "",
             *md_table(["cell", *AREAS], rows))
-    rep.figure(n1, "time by phase")
-    rep.figure(n2, "time by area")
+    rep.figure(n1, alt1)
+    rep.figure(n2, alt2)
 
 
 def section_sensitivity(rep):
