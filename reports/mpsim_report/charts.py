@@ -133,29 +133,33 @@ def time_vs_quality(path, points: list, title: str) -> str:
     return save(fig, path)
 
 
-def tornado(path, rows: list, base: float, title: str, percent: float) -> str:
-    """rows: [(label, low time, high time)], largest swing first; bars relative to base (%).
-    Labels starting 'switch ' are another reading of an open question (one bar, its own colour)."""
-    rows = rows[:TORNADO_BARS][::-1]
-    fig, ax = plt.subplots(figsize=(8.0, 0.32 * len(rows) + 1.4))
-    labelled = set()
-
-    def bar(i, width, colour, legend):
-        ax.barh(i, width, color=colour, label=None if legend in labelled else legend)
-        labelled.add(legend)
-    for i, (label, low, high) in enumerate(rows):
-        lo, hi = 100.0 * (low - base) / base, 100.0 * (high - base) / base
-        if label.startswith("switch "):
-            bar(i, hi, "tab:grey", "another reading (simulated)")
+def tornado(path, parameters: list, readings: list, base: float, title: str, percent: float) -> str:
+    """parameters: [(label, low time, high time)], a cost parameter at -percent and +percent;
+    readings: [(label, time)], another reading of an open question (simulated); each list largest
+    change first, bars relative to base (%). The readings get a panel and a scale of their own: a
+    reading changes the program, and its change can be many times a parameter's, which on one axis
+    flattens every parameter bar."""
+    panels = [(rows[:TORNADO_BARS], kind) for rows, kind in ((parameters, "parameters"), (readings, "readings")) if rows]
+    height = max(len(rows) for rows, _ in panels)
+    fig, axs = plt.subplots(1, len(panels), figsize=(8.0 if len(panels) == 1 else 12.0, 0.32 * height + 1.6),
+                            squeeze=False, layout="constrained")
+    for ax, (rows, kind) in zip(axs[0], panels):
+        # Largest at the top, at the same heights in both panels, so bars have one thickness.
+        ys = [height - 1 - i for i in range(len(rows))]
+        if kind == "parameters":
+            ax.barh(ys, [100.0 * (low - base) / base for _, low, _ in rows], color="tab:blue", label=f"-{percent:g}%")
+            ax.barh(ys, [100.0 * (high - base) / base for _, _, high in rows], color="tab:red", label=f"+{percent:g}%")
+            ax.set_title(f"cost parameters, each at -{percent:g}% and +{percent:g}%", fontsize=9)
         else:
-            bar(i, lo, "tab:blue", f"-{percent:g}%")
-            bar(i, hi, "tab:red", f"+{percent:g}%")
-    ax.set_yticks(range(len(rows)))
-    ax.set_yticklabels([r[0] for r in rows], fontsize=7)
-    ax.axvline(0, color="black", linewidth=0.8)
-    ax.set_xlabel("change of the time (%)")
-    ax.set_title(title)
-    ax.legend(fontsize=7)
+            ax.barh(ys, [100.0 * (t - base) / base for _, t in rows], color="tab:grey", label="another reading (simulated)")
+            ax.set_title("the open questions' other readings (simulated; own scale)", fontsize=9)
+        ax.set_yticks(ys)
+        ax.set_yticklabels([r[0] for r in rows], fontsize=7)
+        ax.set_ylim(-0.6, height - 0.4)
+        ax.axvline(0, color="black", linewidth=0.8)
+        ax.set_xlabel("change of the time (%)")
+        ax.legend(fontsize=7)
+    fig.suptitle(title)
     return save(fig, path)
 
 
@@ -183,31 +187,72 @@ def correlation(path, groups: dict, stats: dict, title: str) -> str:
     return save(fig, path)
 
 
-def stacked_bars(path, categories: list, stacks: dict, title: str, ylabel: str) -> str:
-    """stacks[part] = [value per category], in the order given."""
+def stacked_bars(path, categories: list, stacks: dict, title: str, ylabel: str, share: bool = False,
+                 unit: str = "s") -> str:
+    """stacks[part] = [value per category], in the order given. share: each bar scaled to 100%,
+    its total (in unit) beside its name, for categories whose totals differ so much that on one
+    linear axis only the largest would show."""
     fig, ax = plt.subplots(figsize=(max(6.0, 0.55 * len(categories) + 2.5), 4.8))
+    totals = [sum(v[i] for v in stacks.values()) for i in range(len(categories))]
     bottom = [0.0] * len(categories)
     for part, values in stacks.items():
+        if share:
+            values = [100.0 * v / t if t else 0.0 for v, t in zip(values, totals)]
         ax.bar(range(len(categories)), values, bottom=bottom, label=part)
         bottom = [b + v for b, v in zip(bottom, values)]
     ax.set_xticks(range(len(categories)))
-    ax.set_xticklabels(categories, rotation=35, ha="right", fontsize=7)
-    ax.set_ylabel(ylabel)
+    if share:
+        ax.set_xticklabels([f"{c} ({t:.3g} {unit})" for c, t in zip(categories, totals)], rotation=35, ha="right", fontsize=7)
+        ax.set_ylabel("share of the bar's total (%), 100%-stacked")
+        ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.0, 1.0))  # a full bar leaves no room inside
+    else:
+        ax.set_xticklabels(categories, rotation=35, ha="right", fontsize=7)
+        ax.set_ylabel(ylabel)
+        ax.legend(fontsize=7)
     ax.set_title(title)
-    ax.legend(fontsize=7)
+    return save(fig, path)
+
+
+def grouped_bars_log(path, categories: list, stacks: dict, title: str, ylabel: str) -> str:
+    """stacks[part] = [value per category], in the order given: each category's non-zero parts side
+    by side on a log scale. Not stacked: on a log axis a stacked segment's height would not be its
+    value. For categories whose totals span decades, where a linear axis shows only the largest."""
+    parts = list(stacks)
+    colours = {part: f"C{i % 10}" for i, part in enumerate(parts)}
+    fig, ax = plt.subplots(figsize=(max(6.0, 0.8 * len(categories) + 2.5), 4.8))
+    labelled = set()
+    for i in range(len(categories)):
+        present = [p for p in parts if stacks[p][i] > 0]
+        width = 0.8 / max(1, len(present))
+        for j, part in enumerate(present):
+            x = i - 0.4 + width * (j + 0.5)
+            ax.bar(x, stacks[part][i], width=width, color=colours[part],
+                   label=None if part in labelled else part)
+            labelled.add(part)
+    ax.set_yscale("log")
+    ax.set_ylabel(f"{ylabel} (log scale)")
+    ax.set_xticks(range(len(categories)))
+    ax.set_xticklabels(categories, rotation=35, ha="right", fontsize=7)
+    ax.set_title(title)
+    handles, labels = ax.get_legend_handles_labels()
+    order = sorted(range(len(labels)), key=lambda k: parts.index(labels[k]))
+    ax.legend([handles[k] for k in order], [labels[k] for k in order], fontsize=7, loc="upper left",
+              bbox_to_anchor=(1.0, 1.0))
     return save(fig, path)
 
 
 def max_error_vs_angle(path, series: dict, paper_angle: float, paper_max: dict, title: str) -> str:
     """Figures 7/8: series[(filter, object)] = [(angle, max error)]; paper's Table III maxima marked."""
     objects = sorted({o for _, o in series})
-    fig, axs = plt.subplots(1, max(1, len(objects)), figsize=WIDE, squeeze=False)
+    # Constrained layout: each panel's y label clears its neighbour's tick labels.
+    fig, axs = plt.subplots(1, max(1, len(objects)), figsize=WIDE, squeeze=False, layout="constrained")
     for ax, o in zip(axs[0], objects):
         for (f, obj), pts in sorted(series.items()):
             if obj == o and pts:
-                ax.plot(*zip(*sorted(pts)), "-", color=FILTER_COLOURS.get(f), label=f)
+                ax.plot(*zip(*sorted(pts)), "-", color=FILTER_COLOURS.get(f), label=f"{f}: measured")
                 if (f, o) in paper_max:
-                    ax.plot([paper_angle], [paper_max[(f, o)]], "o", color=FILTER_COLOURS.get(f), fillstyle="none")
+                    ax.plot([paper_angle], [paper_max[(f, o)]], "o", color=FILTER_COLOURS.get(f), fillstyle="none",
+                            label=f"{f}: paper (Table III, {paper_angle:g} degrees)")
         ax.set_title(o)
         ax.set_xlabel("rotation about all axes (degrees)")
         ax.set_ylabel("maximum absolute summed error")
