@@ -65,6 +65,24 @@ std::vector<EulerDegrees> random_rotations(int n, unsigned seed) {
   return out;
 }
 
+// The data itself warped on the machine (no shading: opacity is the sample's value), as the
+// filter study does it, at the functional level.
+RenderOutcome warp_data_on(const char* machine, const Volume& v, const ViewSpec& spec, Filter f, bool edge_ring = true) {
+  RenderRequest req;
+  req.machine = machine;
+  req.volume_data = &v;
+  req.view = &spec;
+  req.filter = f;
+  req.sequence = ShearSequence::ULUConditioned;
+  req.warp_data = true;
+  req.edge_ring = edge_ring;
+  req.run.use_systemc = false;
+  req.run.fidelity = Fidelity::Functional;
+  static std::ostringstream console;
+  req.run.console = &console;
+  return render_on_machine(req);
+}
+
 }  // namespace
 
 TEST(Render, PermutationWarpAboutEachAxis) {
@@ -144,18 +162,7 @@ TEST(Render, TheDataWarpOfTheFilterStudy) {
   Volume v = sample_phantom(paper_phantom(PhantomKind::Sphere, 32, SampleType::U16), {32, 32, 32}, SampleType::U16);
   for (Filter f : {Filter::Foh, Filter::Zoh}) {
     ViewSpec spec = default_view(v.dims, EulerDegrees{25, 25, 25});
-    RenderRequest req;
-    req.machine = "mp1-1k";
-    req.volume_data = &v;
-    req.view = &spec;
-    req.filter = f;
-    req.sequence = ShearSequence::ULUConditioned;
-    req.warp_data = true;
-    req.run.use_systemc = false;
-    req.run.fidelity = Fidelity::Functional;
-    std::ostringstream console;
-    req.run.console = &console;
-    RenderOutcome o = render_on_machine(req);
+    RenderOutcome o = warp_data_on("mp1-1k", v, spec, f);
     expect_equal(o, "data warp");
     EXPECT_EQ(o.warped_alpha.dims, (Int3{32, 32, 32}));
   }
@@ -168,37 +175,28 @@ TEST(Render, TheDataWarpOfTheFilterStudy) {
 TEST(Render, TheEdgeRingKeepsTheSamplesAtTheFaces) {
   int lost_without = 0;
   // The thin one is thinner than a subcube in z: the PEs at its low face hold its high side too.
-  for (Int3 dims : {Int3{24, 20, 28}, Int3{24, 20, 3}})
-  for (const char* machine : {"mp1-1k", "mp1-4k"})
-    for (EulerDegrees r : {EulerDegrees{0, 3, 0}, EulerDegrees{30, 0, 0}, EulerDegrees{20, 30, 40}, EulerDegrees{-50, 10, 125}})
-      for (bool ring : {true, false}) {
-        Volume v(dims, SampleType::U8);
-        std::mt19937 rng(7);
-        std::uniform_int_distribution<int> value(150, 200);
-        for (float& x : v.values) x = float(value(rng));
-        ViewSpec spec = default_view(dims, r);
-        RenderRequest req;
-        req.machine = machine;
-        req.volume_data = &v;
-        req.view = &spec;
-        req.warp_data = true;
-        req.edge_ring = ring;
-        req.run.use_systemc = false;
-        req.run.fidelity = Fidelity::Functional;
-        std::ostringstream console;
-        req.run.console = &console;
-        RenderOutcome o = render_on_machine(req);
-        const std::string what = std::to_string(dims[2]) + "-deep volume on " + machine + " at " + name(r) +
-                                 (ring ? " with" : " without") + " the ring";
-        expect_equal(o, what);
-        Volume back = warp_trilinear_backward(v, ViewTransform(spec), Arithmetic::Float32);
-        if (ring) {
-          EXPECT_TRUE(o.ring.any()) << what;
-          EXPECT_EQ(o.warped_alpha.values, back.values) << what;
-        } else if (o.warped_alpha.values != back.values) {
-          ++lost_without;
+  for (Int3 dims : {Int3{24, 20, 28}, Int3{24, 20, 3}}) {
+    Volume v(dims, SampleType::U8);
+    std::mt19937 rng(7);
+    std::uniform_int_distribution<int> value(150, 200);
+    for (float& x : v.values) x = float(value(rng));
+    for (const char* machine : {"mp1-1k", "mp1-4k"})
+      for (EulerDegrees r : {EulerDegrees{0, 3, 0}, EulerDegrees{30, 0, 0}, EulerDegrees{20, 30, 40}, EulerDegrees{-50, 10, 125}})
+        for (bool ring : {true, false}) {
+          ViewSpec spec = default_view(dims, r);
+          RenderOutcome o = warp_data_on(machine, v, spec, Filter::Foh, ring);
+          const std::string what = std::to_string(dims[2]) + "-deep volume on " + machine + " at " + name(r) +
+                                   (ring ? " with" : " without") + " the ring";
+          expect_equal(o, what);
+          Volume back = warp_trilinear_backward(v, ViewTransform(spec), Arithmetic::Float32);
+          if (ring) {
+            EXPECT_TRUE(o.ring.any()) << what;
+            EXPECT_EQ(o.warped_alpha.values, back.values) << what;
+          } else if (o.warped_alpha.values != back.values) {
+            ++lost_without;
+          }
         }
-      }
+  }
   EXPECT_GT(lost_without, 0);
 }
 
