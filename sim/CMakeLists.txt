@@ -8,7 +8,7 @@ add_library(mpsim_core STATIC
   pe/pe_array.cpp
   net/xnet.cpp net/router.cpp
   acu/acu.cpp
-  stats/stats.cpp stats/trace.cpp)
+  stats/stats.cpp stats/trace.cpp stats/profile.cpp)
 target_link_libraries(mpsim_core PUBLIC mpsim_isa mpsim_net PkgConfig::TOMLPP nlohmann_json::nlohmann_json ZLIB::ZLIB)
 target_compile_definitions(mpsim_core PRIVATE MPSIM_DEFAULT_MODELS_DIR="${MPSIM_SOURCE_DIR}/models")
 # A plural float op computes every lane and keeps the enabled ones (pe_array.cpp, masked_write).

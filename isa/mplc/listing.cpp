@@ -1,11 +1,15 @@
 // The annotated listing (mplc -S) and the options of a machine: the part of the compiler that
 // knows the timing model.
+#include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <memory>
+#include <vector>
 #include <sstream>
 
 #include "isa/disassembler.h"
 #include "isa/mplc/mplc.h"
+#include "sim/stats/profile.h"
 #include "sim/timing/cost_model.h"
 #include "sim/timing/machine_model.h"
 
@@ -52,9 +56,28 @@ std::string cost_text(const isa::Instr& in, const CostModel* cost) {
   return ">= " + std::to_string(c) + " cycles (dynamic: distance in s" + std::to_string(in.c) + ")";
 }
 
+std::string share_text(uint64_t part, uint64_t whole) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.2f%%", whole ? 100.0 * double(part) / double(whole) : 0.0);
+  return b;
+}
+
+// What the run measured for one instruction, after its static cost.
+std::string measured_text(const MeasuredProfile& m, size_t pc) {
+  const InstructionProfile p = pc < m.instructions.size() ? m.instructions[pc] : InstructionProfile{};
+  if (!p.executions) return "ran 0 times";
+  return "ran " + std::to_string(p.executions) + "x: " + std::to_string(p.cycles) + (p.cycles == 1 ? " cycle, " : " cycles, ") +
+         share_text(p.cycles, m.total_cycles);
+}
+
+// A source line's measured totals over every instruction it became.
+struct LineTotals {
+  uint64_t executions = 0, cycles = 0;
+};
+
 }  // namespace
 
-std::string listing(const SourceFile& src, const CompileOptions& opt, Diagnostics& diags) {
+std::string listing(const SourceFile& src, const CompileOptions& opt, Diagnostics& diags, const MeasuredProfile* measured) {
   size_t errors_before = diags.error_count();
   std::string assembly = compile(src, opt, diags);
   if (diags.error_count() > errors_before) return "";
@@ -66,6 +89,31 @@ std::string listing(const SourceFile& src, const CompileOptions& opt, Diagnostic
   }
   std::unique_ptr<CostModel> cost;
   if (opt.machine) cost = std::make_unique<CostModel>(*opt.machine);
+  std::vector<LineTotals> line_totals;
+  if (measured) {
+    std::string here = program_fingerprint(prog);
+    if (here != measured->fingerprint || measured->instructions.size() > prog.code.size()) {
+      diags.error(src.path(), "the profile was measured on another build of this program (profile " + measured->fingerprint +
+                                  ", this listing " + here + "): list it with the -O level and --machine of the run (the profile's machine: " +
+                                  measured->machine + ")");
+      return "";
+    }
+    line_totals.resize(src.line_count() + 1);
+    for (size_t pc = 0; pc < prog.code.size() && pc < measured->instructions.size(); ++pc) {
+      uint32_t ln = prog.pos[pc].line;
+      if (ln >= line_totals.size()) continue;
+      line_totals[ln].executions = std::max(line_totals[ln].executions, measured->instructions[pc].executions);
+      line_totals[ln].cycles += measured->instructions[pc].cycles;
+    }
+  }
+  // The measured totals under a source line, the first time it is shown.
+  std::vector<bool> totals_shown(line_totals.size(), false);
+  auto show_totals = [&](std::ostringstream& o, uint32_t ln) {
+    if (!measured || ln >= line_totals.size() || totals_shown[ln] || !line_totals[ln].cycles) return;
+    totals_shown[ln] = true;
+    o << ";      measured: line " << ln << " ran " << line_totals[ln].executions << "x, " << line_totals[ln].cycles << " cycles, "
+      << share_text(line_totals[ln].cycles, measured->total_cycles) << " of the run\n";
+  };
 
   std::ostringstream out;
   out << "; mplc -S " << src.path() << " -O" << opt.opt_level;
@@ -73,6 +121,10 @@ std::string listing(const SourceFile& src, const CompileOptions& opt, Diagnostic
                        << opt.machine->clock_hz / 1e6 << " MHz)";
   out << "\n; Each source line is followed by the instructions it became and their cost in cycles.\n"
       << "; A plural instruction costs the same however many PEs are active.\n";
+  if (measured)
+    out << "; Measured by the profile of " << measured->program << " on " << measured->machine << " (" << measured->total_cycles
+        << " cycles): after each cost, how often the instruction ran and the cycles it added to the run;\n"
+        << "; a line's totals follow its text. The run's cycles are the sum over its instructions.\n";
   std::istringstream in(assembly);
   std::string line;
   size_t k = 0;             // instruction index in prog.code
@@ -90,10 +142,12 @@ std::string listing(const SourceFile& src, const CompileOptions& opt, Diagnostic
             std::string s(src.line(n));
             if (n < ln && trim(s).empty()) continue;
             out << "; " << n << " | " << s << "\n";
+            show_totals(out, n);
           }
           printed = ln;
         } else {
           out << "; " << ln << " | " << src.line(ln) << "\n";
+          show_totals(out, ln);
         }
         current = ln;
       }
@@ -105,6 +159,7 @@ std::string listing(const SourceFile& src, const CompileOptions& opt, Diagnostic
       continue;
     }
     std::string c = cost_text(prog.code[k], cost.get());
+    if (measured) c += std::string(c.empty() ? "" : " | ") + measured_text(*measured, k);
     ++k;
     std::string text = "        " + t;
     if (!c.empty()) {

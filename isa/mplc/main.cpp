@@ -12,6 +12,7 @@
 #include "isa/files.h"
 #include "isa/mplc/mplc.h"
 #include "mpsim_version.h"
+#include "sim/stats/profile.h"
 #include "sim/timing/machine_model.h"
 
 using namespace mpsim;
@@ -22,12 +23,14 @@ constexpr int kExitErrors = 1, kExitUsage = 2;
 constexpr const char* kDefaultMachine = "mp1-16k";
 
 const char* kUsage =
-    "usage: mplc FILE.mpl [-o OUTPUT] [-S] [-O0|-O1|-O2] [--machine M] [--no-loc]\n"
+    "usage: mplc FILE.mpl [-o OUTPUT] [-S [--profile PROFILE.json]] [-O0|-O1|-O2] [--machine M] [--no-loc]\n"
     "\n"
     "Compiles an MPL program (ANSI C with `plural`) to mpsim assembly.\n"
     "  -o OUTPUT     where to write (default: FILE.s; with -S: standard output; '-': standard output)\n"
     "  -S            an annotated listing: every source line, the instructions it became and their\n"
     "                cycle cost on the machine (dynamic costs marked)\n"
+    "  --profile P   with -S: beside each cost, what a run measured (mpsim run --profile P): how often\n"
+    "                each instruction ran, its cycles and share of the run, and each line's totals\n"
     "  -O0           every variable not declared `register` lives in memory (non-optimised)\n"
     "  -O1           variables in registers, constants folded, dead code dropped (the default)\n"
     "  -O2           as -O1, plus strength reduction and peephole clean-up\n"
@@ -44,7 +47,7 @@ int usage_error(const std::string& msg) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string input, output, machine = kDefaultMachine;
+  std::string input, output, machine = kDefaultMachine, profile;
   bool listing = false, emit_loc = true, have_output = false;
   int level = 1;
   for (int i = 1; i < argc; ++i) {
@@ -55,9 +58,9 @@ int main(int argc, char** argv) {
     if (a == "-O0" || a == "-O1" || a == "-O2") { level = a[2] - '0'; continue; }
     if (a == "-O") { level = 1; continue; }
     if (a == "--no-loc") { emit_loc = false; continue; }
-    if (a == "-o" || a == "--machine" || a == "-m") {
+    if (a == "-o" || a == "--machine" || a == "-m" || a == "--profile") {
       if (i + 1 >= argc) return usage_error(a + " needs a value");
-      (a == "-o" ? output : machine) = argv[++i];
+      (a == "-o" ? output : a == "--profile" ? profile : machine) = argv[++i];
       if (a == "-o") have_output = true;
       continue;
     }
@@ -67,13 +70,16 @@ int main(int argc, char** argv) {
     input = a;
   }
   if (input.empty()) return usage_error("no source file given");
+  if (!profile.empty() && !listing) return usage_error("--profile annotates a listing: give -S too");
   try {
     MachineModel model = load_machine_model(machine);
     SourceFile src = SourceFile::read(input);
     mplc::CompileOptions opt = mplc::options_for(model, level);
     opt.emit_loc = emit_loc;
+    std::unique_ptr<MeasuredProfile> measured;
+    if (!profile.empty()) measured = std::make_unique<MeasuredProfile>(read_profile_file(profile));
     Diagnostics diags;
-    std::string text = listing ? mplc::listing(src, opt, diags) : mplc::compile(src, opt, diags);
+    std::string text = listing ? mplc::listing(src, opt, diags, measured.get()) : mplc::compile(src, opt, diags);
     std::string messages = diags.format();
     if (!messages.empty()) std::fputs(messages.c_str(), stderr);
     if (diags.has_errors()) {

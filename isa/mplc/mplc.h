@@ -18,7 +18,8 @@
 #include "isa/program.h"
 
 namespace mpsim {
-struct MachineModel;  // sim/timing/machine_model.h; only listings read it
+struct MachineModel;     // sim/timing/machine_model.h; only listings read it
+struct MeasuredProfile;  // sim/stats/profile.h; only listings read it
 }
 
 namespace mpsim::mplc {
@@ -79,7 +80,10 @@ isa::Program compile_program(const SourceFile& src, const CompileOptions& opt, D
 
 // The annotated listing of `mplc -S`: every source line, then the instructions it became, each
 // with its cycle cost on opt.machine. Dynamic costs (router rounds, an X-net distance held in a
-// register) are marked as such. The listing is itself valid assembly.
-std::string listing(const SourceFile& src, const CompileOptions& opt, Diagnostics& diags);
+// register) are marked as such. The listing is itself valid assembly. With a profile measured by
+// `mpsim run --profile` on the same program, every instruction and source line also shows what
+// the run measured (executions, cycles, share); a profile of another build is refused.
+std::string listing(const SourceFile& src, const CompileOptions& opt, Diagnostics& diags,
+                    const MeasuredProfile* measured = nullptr);
 
 }  // namespace mpsim::mplc

@@ -361,7 +361,7 @@ AcuStep AcuCore::execute(const Instr& in) {
       sregs_[in.a] = uint32_t(v);
       if (isa::is_wide(in.t)) sregs_[in.a + 1] = uint32_t(v >> 32);
       take(0);
-      if (trace_) trace_->slice(isa::full_mnemonic(in), "reduce", TraceTrack::Global, when.start, when.end - when.start);
+      if (trace_) trace_->slice(isa::full_mnemonic(in), "reduce", TraceTrack::Global, when.start, when.end - when.start, {{"source", prog_.where(pc)}});
       break;
     }
     case Opcode::SANY: sregs_[in.a] = units_.any_flag(in.b) ? 1 : 0; break;
@@ -380,7 +380,7 @@ AcuStep AcuCore::execute(const Instr& in) {
           ph->xnet.cycles += when.end - when.start;
           if (trace_)
             trace_->slice(isa::full_mnemonic(in), "xnet", TraceTrack::Xnet, when.start, when.end - when.start,
-                          {{"distance", r.distance}, {"direction", std::string(isa::dir_name(isa::Dir(in.sub)))}, {"pes", r.movers}});
+                          {{"source", prog_.where(pc)}, {"distance", r.distance}, {"direction", std::string(isa::dir_name(isa::Dir(in.sub)))}, {"pes", r.movers}});
           break;
         }
         case Opcode::RSEND: case Opcode::RFETCH: {
@@ -400,7 +400,7 @@ AcuStep AcuCore::execute(const Instr& in) {
           ++stats_.router_ops_total;
           if (trace_)
             trace_->slice(isa::full_mnemonic(in), "router", TraceTrack::Router, when.start, when.end - when.start,
-                          {{"messages", r.net.messages}, {"rounds", r.net.rounds}, {"lower_bound", r.net.lower_bound},
+                          {{"source", prog_.where(pc)}, {"messages", r.net.messages}, {"rounds", r.net.rounds}, {"lower_bound", r.net.lower_bound},
                            {"blocked_target_busy", r.net.blocked_target_busy}, {"blocked_wire_busy", r.net.blocked_wire_busy},
                            {"congestion_cycles", r.net.cycles - r.net.conflict_free_cycles}});
           break;
@@ -414,13 +414,13 @@ AcuStep AcuCore::execute(const Instr& in) {
           ph->memory.busy_cycles += when.end - when.start;
           if (trace_)
             trace_->slice(isa::full_mnemonic(in), "memory", TraceTrack::Memory, when.start, when.end - when.start,
-                          {{"requesting_pes", requesting}});
+                          {{"source", prog_.where(pc)}, {"requesting_pes", requesting}});
           break;
         }
         default:
           issue_plural(in);
           take(0);
-          if (trace_ && in.op == Opcode::PSCAN) trace_->slice(isa::full_mnemonic(in), "scan", TraceTrack::Global, when.start, when.end - when.start);
+          if (trace_ && in.op == Opcode::PSCAN) trace_->slice(isa::full_mnemonic(in), "scan", TraceTrack::Global, when.start, when.end - when.start, {{"source", prog_.where(pc)}});
           break;
       }
   }
@@ -428,9 +428,10 @@ AcuStep AcuCore::execute(const Instr& in) {
   // The marker's own waits belong to the phase it ends, as its cycles do.
   if (phase_ != phase_at_issue) timing_.set_stall_sink(&stats_.phase(phase_).stalls);
   const uint64_t cycles = when.advance;
+  if (profile_) profile_->add(pc, cycles, when.end - when.start, when.stall, when.stall_cycles);
   if (trace_ && when.stall_cycles && when.start >= when.stall_cycles)
     trace_->slice(stall_name(when.stall), "stall", TraceTrack::Stall, when.start - when.stall_cycles, when.stall_cycles,
-                  {{"pc", pc}, {"instruction", isa::full_mnemonic(in)}});
+                  {{"pc", pc}, {"source", prog_.where(pc)}, {"instruction", isa::full_mnemonic(in)}});
 
   // Accounting: the phase the instruction was issued in gets the time it added (a phase
   // marker's own cycle belongs to the phase it ends).

@@ -16,6 +16,7 @@
 #include "sim/net/router.h"
 #include "sim/net/xnet.h"
 #include "sim/pe/pe_array.h"
+#include "sim/stats/profile.h"
 #include "sim/stats/stats.h"
 #include "sim/stats/trace.h"
 #include "sim/timing/cost_model.h"
@@ -72,6 +73,9 @@ class AcuCore {
   bool fusion() const { return fuse_; }
   // Runs the waiting batch: the PE state is then what the instructions issued so far made it.
   void flush_pending();
+  // Per-instruction figures for a profile (none: not profiled). The profile must hold one entry
+  // per instruction of the program.
+  void set_profile(RunProfile* profile) { profile_ = profile; }
   // Host time per phase counts from here (the front end's loading before it is not the run's).
   void start_host_clock() { phase_host_start_ = std::chrono::steady_clock::now(); }
 
@@ -134,6 +138,7 @@ class AcuCore {
   std::vector<DeferredActive> deferred_;
   DpuTiming timing_;
   TimingTrace* timing_trace_ = nullptr;  // the run's stream, for re-timing (stats_.timing_trace)
+  RunProfile* profile_ = nullptr;
 
   uint32_t phase_ = 0;
   uint64_t phase_start_ = 0;

@@ -111,6 +111,8 @@ int cmd_run(int argc, char** argv) {
       ("set", po::value<std::vector<std::string>>()->composing(), "override a model key for this run: --set cost.pe.f32_mul=100 (repeatable)")
       ("stats", po::value<std::string>(), "write the run's statistics as JSON here (and the effective model beside it, .model.toml)")
       ("trace", po::value<std::string>(), "write a Chrome/Perfetto trace (JSON) of phases and communication here")
+      ("profile", po::value<std::string>(), "write the run's profile (JSON) here: per source line its executions, cycles, share of the run, "
+                                             "cycles by area and waits by cause; print its costliest lines (mplc -S --profile annotates a listing with it)")
       ("vcd", po::value<std::string>(), "write ACU-level signals as VCD here (GTKWave)")
       ("heatmap", po::value<std::string>(), "write a PNG heat map of one router operation over the cluster grid here")
       ("heatmap-op", po::value<int64_t>()->default_value(-1), "which router operation (from 0); default: the one that took the most cycles")
@@ -123,7 +125,7 @@ int cmd_run(int argc, char** argv) {
   po::variables_map vm = parse(argc, argv, desc, pos);
   if (cli::help_or_version(vm, desc, "mpsim run",
                            "usage: mpsim run PROGRAM.m|.mpl|.s|.img [--machine M] [-O N] [--fidelity F] [--set k=v]...\n"
-                           "                 [--stats S.json] [--trace T.json] [--vcd V.vcd]\n\n"
+                           "                 [--stats S.json] [--trace T.json] [--vcd V.vcd] [--profile P.json]\n\n"
                            "Runs a program on a simulated machine and prints its console output, the simulated\n"
                            "time and where the cycles went."))
     return 0;
@@ -151,9 +153,10 @@ int cmd_run(int argc, char** argv) {
       throw UserError("mpsim run: error: --heatmap-of must be load, dst-load or blocked, not '" + what + "'");
   }
   // Every output is checked before the run, so that a long run does not end in a lost file.
-  for (const char* o : {"stats", "trace", "vcd", "heatmap"})
+  for (const char* o : {"stats", "trace", "vcd", "heatmap", "profile"})
     if (vm.count(o)) check_output_path(std::string("--") + o, vm[o].as<std::string>());
   if (vm.count("stats")) check_output_path("--stats", model_path_beside(vm["stats"].as<std::string>()));
+  opt.profile = vm.count("profile") > 0;
   std::string prog_path = vm["program"].as<std::string>();
   int opt_level = vm["opt"].as<int>();
   if (opt_level < 0 || opt_level > 2) throw UserError("mpsim run: error: -O takes 0, 1 or 2");
@@ -174,6 +177,11 @@ int cmd_run(int argc, char** argv) {
                                                           st.instructions, progress->elapsed()));
   std::cout.flush();
   if (!vm.count("quiet")) std::cout << format_summary(st, model, fid_name);
+  if (vm.count("profile")) {
+    if (!vm.count("quiet")) std::cout << format_profile_summary(session.program(), session.profile(), st.total_cycles);
+    nlohmann::json j = profile_to_json(session.program(), session.profile(), prog_path, model.name, st.total_cycles, model.cycle_seconds());
+    write_text(vm["profile"].as<std::string>(), j.dump(1) + "\n");
+  }
   if (vm.count("stats")) {
     std::string path = vm["stats"].as<std::string>();
     nlohmann::json j = st.to_json(model, prog_path, fid_name);

@@ -73,6 +73,8 @@ int cmd_render(int argc, char** argv) {
       ("fidelity,f", po::value<std::string>()->default_value("cycle"), "functional, analytic or cycle")
       ("set", po::value<std::vector<std::string>>()->composing(), "override a model key (repeatable)")
       ("trace", po::value<std::string>(), "Chrome/Perfetto trace")
+      ("profile", po::value<std::string>(), "write the frame's profile (JSON) here: per line of the renderer its executions, cycles, share, "
+                                             "cycles by area and waits by cause; print its costliest lines")
       ("vcd", po::value<std::string>(), "ACU-level VCD");
   cli::add_kernel_options(desc);
   po::variables_map vm;
@@ -80,7 +82,7 @@ int cmd_render(int argc, char** argv) {
   po::notify(vm);
   if (cli::help_or_version(vm, desc, "mpsim render",
                            "usage: mpsim render [--machine M] [--volume V] [--filter foh|zoh] [--rotate X,Y,Z] [--composite over|max]\n"
-                           "                    [--image out.png] [--stats out.json] [--trace ...]\n\n"
+                           "                    [--image out.png] [--stats out.json] [--trace ...] [--profile P.json]\n\n"
                            "Renders a volume on a simulated machine with the paper's renderer (programs/volren/render.mpl), prints\n"
                            "the simulated frame time per phase, the router's rounds and congestion, and checks the image against\n"
                            "the host golden model bit for bit.\n\n"
@@ -146,13 +148,14 @@ int cmd_render(int argc, char** argv) {
   req.run.max_instructions = cli::count_option(vm, "max-instructions");
   cli::ProgressMode progress_mode = cli::progress_option(vm, "render");
   // Every output is checked before the render, so that a long run does not end in a lost file.
-  for (const char* o : {"image", "stats", "trace", "vcd"})
+  for (const char* o : {"image", "stats", "trace", "vcd", "profile"})
     if (vm.count(o)) check_output_path(std::string("--") + o, vm[o].as<std::string>());
   if (vm.count("stats")) check_output_path("--stats", stats_model_path(vm["stats"].as<std::string>()));
   if (vm.count("dump-warped"))
     for (const char* part : {".alpha.raw", ".alpha.json", ".intensity.raw", ".intensity.json"})
       check_output_path("--dump-warped", vm["dump-warped"].as<std::string>() + part);
   if (vm.count("trace")) req.run.trace_path = vm["trace"].as<std::string>();
+  req.run.profile = vm.count("profile") > 0;
   if (vm.count("vcd")) req.run.vcd_path = vm["vcd"].as<std::string>();
 
   // The line covers the simulated frame; the front end's work around it (compiling, loading,
@@ -185,6 +188,10 @@ int cmd_render(int argc, char** argv) {
   std::cout << "\n";
   std::cout << "golden model: " << j["render"]["golden"].get<std::string>() << "\n";
   std::cout << "host " << j["host"]["seconds"].get<double>() << " s\n";
+  if (vm.count("profile")) {
+    std::cout << out.profile_summary;
+    write_file_atomically(vm["profile"].as<std::string>(), out.profile.dump(1) + "\n");
+  }
   if (vm.count("stats")) {
     std::string path = vm["stats"].as<std::string>();
     std::string model_path = stats_model_path(path);

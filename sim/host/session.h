@@ -11,6 +11,7 @@
 #include "isa/program.h"
 #include "sim/machine/dpu.h"
 #include "sim/net/router_heatmap.h"
+#include "sim/stats/profile.h"
 #include "sim/timing/machine_model.h"
 
 namespace mpsim {
@@ -41,6 +42,8 @@ struct RunOptions {
   // Fused execution of plural code (AcuCore::set_fusion). Results are identical either way;
   // off, each plural instruction sweeps all PEs before the next starts.
   bool fuse = true;
+  // Keep per-instruction figures (Session::profile): one counter update per instruction.
+  bool profile = false;
   // Called every kProgressStride instructions (both kernels) with where the run is; the
   // caller decides from its clock whether to show it.
   std::function<void(const RunProgress&)> on_progress;
@@ -63,6 +66,8 @@ class Session {
 
   void run();  // until halt; throws UserError on a fault in the run
   const RunStats& stats() const { return stats_; }
+  // Per-instruction executions, cycles and waits; empty unless RunOptions::profile.
+  const RunProfile& profile() const { return profile_; }
 
  private:
   AcuCore& acu();
@@ -72,6 +77,7 @@ class Session {
   isa::Program program_;
   RunOptions options_;
   RunStats stats_;
+  RunProfile profile_;
   std::unique_ptr<DpuCores> cores_;
   std::unique_ptr<TraceWriter> trace_;
   std::unique_ptr<DirectUnits> units_;

@@ -600,6 +600,11 @@ RenderOutcome render_on_machine(const RenderRequest& req) {
   std::string fid = to_string(req.run.fidelity);
   out.stats = session.stats().to_json(model, renderer_source_path(), fid);
   out.model_toml = model.to_toml();
+  if (req.run.profile) {
+    const uint64_t cycles = session.stats().total_cycles;
+    out.profile = profile_to_json(session.program(), session.profile(), renderer_source_path(), model.name, cycles, model.cycle_seconds());
+    out.profile_summary = format_profile_summary(session.program(), session.profile(), cycles);
+  }
   out.stats["render"] = {
       {"volume", req.volume},
       {"size", {volume.dims[0], volume.dims[1], volume.dims[2]}},

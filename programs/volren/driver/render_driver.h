@@ -71,6 +71,9 @@ struct RenderOutcome {
   Volume warped_alpha, warped_intensity;  // the screen volume before compositing
   nlohmann::json stats;  // the stats JSON (sim/stats/stats.h) with a "render" section
   std::string model_toml;  // the effective machine model, loadable again
+  // With req.run.profile: the profile file's JSON (sim/stats/profile.h) and its costliest lines.
+  nlohmann::json profile;
+  std::string profile_summary;
 };
 
 // Throws UserError for anything the user gave that cannot be rendered (volume, options, a
