@@ -27,6 +27,15 @@ cli_test(outputs_exist 0 "traceEvents|||\"router_operations\"|||scope module acu
 set_tests_properties(cli.outputs_exist PROPERTIES DEPENDS cli.stats)
 cli_test(recost 0 "total|||re-costed" ${MPSIM} recost ${OUT}/perm.json --set cost.pe.mul_step=2)
 set_tests_properties(cli.recost PROPERTIES DEPENDS cli.stats)
+# The profile through both commands: the SystemC run's lines add up to its cycles, and the
+# listing of the same build carries the measured figures.
+cli_test(profile 0 "where the cycles went, by source line|||bitonic.mpl:29" ${MPSIM} run ${EX}/bitonic.mpl --machine mp1-4k --profile ${OUT}/bitonic.profile.json)
+cli_test(profile_sums 0 "sum ok" python3 ${CMAKE_CURRENT_SOURCE_DIR}/profile_sums.py ${OUT}/bitonic.profile.json)
+set_tests_properties(cli.profile_sums PROPERTIES DEPENDS cli.profile)
+cli_test(profile_listing 0 "measured: line 29 ran|||cycles | ran " $<TARGET_FILE:mplc> -S ${EX}/bitonic.mpl --machine mp1-4k --profile ${OUT}/bitonic.profile.json)
+set_tests_properties(cli.profile_listing PROPERTIES DEPENDS cli.profile)
+cli_test(profile_other_build 1 "the profile was measured on another build" $<TARGET_FILE:mplc> -S ${EX}/bitonic.mpl -O0 --machine mp1-4k --profile ${OUT}/bitonic.profile.json)
+set_tests_properties(cli.profile_other_build PROPERTIES DEPENDS cli.profile)
 cli_test(heatmap 0 "hotspot: PE 0" ${MPSIM} run ${EX}/router_hotspot.s --machine mp1-1k --heatmap ${OUT}/hot.png --heatmap-of dst-load)
 # SystemC (per instruction, with a quantum, with the units' processes drawing a VCD) and the
 # plain loop give the same cycles and stats: every example, and rendered frames.
