@@ -27,10 +27,33 @@ std::string_view SourceFile::line(uint32_t line) const {
   return std::string_view(text_).substr(start, end - start);
 }
 
+const std::string& SourceFile::origin_path(uint32_t line) const {
+  if (line == 0 || line > origins_.lines.size()) return path_;
+  return origins_.files[origins_.lines[line - 1].file];
+}
+
+uint32_t SourceFile::origin_line(uint32_t line) const {
+  if (line == 0 || line > origins_.lines.size()) return line;
+  return origins_.lines[line - 1].line;
+}
+
+std::string SourceFile::include_context(uint32_t line) const {
+  if (line == 0 || line > origins_.lines.size()) return "";
+  std::string s;
+  int32_t f = int32_t(origins_.lines[line - 1].file);
+  for (int guard = 0; guard < 256 && f >= 0 && size_t(f) < origins_.included_from.size(); ++guard) {
+    const LineOrigins::Inclusion& inc = origins_.included_from[size_t(f)];
+    if (inc.parent < 0) break;
+    s += "In file included from " + origins_.files[size_t(inc.parent)] + ":" + std::to_string(inc.line) + ":\n";
+    f = inc.parent;
+  }
+  return s;
+}
+
 std::string Diagnostic::format() const {
   static const char* names[] = {"error", "warning", "note"};
   std::ostringstream o;
-  o << path;
+  o << context << path;
   if (line) o << ":" << line << ":" << col;
   o << ": " << names[severity] << ": " << message << "\n";
   if (line && !source_line.empty()) {
@@ -44,12 +67,20 @@ std::string Diagnostic::format() const {
   return o.str();
 }
 
+namespace {
+// A message at a line of `f`, named by the line's origin when `f` was preprocessed.
+Diagnostic at(Diagnostic::Severity sev, const SourceFile& f, uint32_t line, uint32_t col, std::string msg) {
+  Diagnostic d{sev, f.origin_path(line), f.origin_line(line), col, std::move(msg), std::string(f.line(line)), f.include_context(line)};
+  return d;
+}
+}  // namespace
+
 void Diagnostics::error(const SourceFile& f, uint32_t line, uint32_t col, std::string msg) {
-  add({Diagnostic::Error, f.path(), line, col, std::move(msg), std::string(f.line(line))});
+  add(at(Diagnostic::Error, f, line, col, std::move(msg)));
 }
 
 void Diagnostics::warning(const SourceFile& f, uint32_t line, uint32_t col, std::string msg) {
-  add({Diagnostic::Warning, f.path(), line, col, std::move(msg), std::string(f.line(line))});
+  add(at(Diagnostic::Warning, f, line, col, std::move(msg)));
 }
 
 void Diagnostics::error(std::string path, std::string msg) {

@@ -7,6 +7,7 @@ packages=(
   build-essential cmake ninja-build pkg-config
   libsystemc-dev             # the SystemC kernel (2.3.4, built as C++17: see CMakeLists.txt)
   libboost-dev libboost-program-options-dev
+  libboost-wave-dev libboost-thread-dev libboost-filesystem-dev   # mplc's C preprocessor (Boost.Wave)
   libgtest-dev googletest    # GoogleTest under CTest
   libopenimageio-dev         # images out (renders, heat maps)
   libtomlplusplus-dev        # machine models in models/*.toml

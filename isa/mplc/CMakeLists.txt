@@ -1,8 +1,10 @@
 # isa/mplc/: the MPL compiler. mpsim_mplc_front turns MPL into assembly and needs only the
 # instruction set (the fuzzer builds it alone); mpsim_mplc adds the annotated listing, which
 # prices instructions with the timing model.
-add_library(mpsim_mplc_front STATIC lexer.cpp parser.cpp ast.cpp check.cpp codegen.cpp compile.cpp)
-target_link_libraries(mpsim_mplc_front PUBLIC mpsim_isa)
+add_library(mpsim_mplc_front STATIC preprocess.cpp lexer.cpp parser.cpp ast.cpp check.cpp codegen.cpp compile.cpp)
+target_link_libraries(mpsim_mplc_front PUBLIC mpsim_isa Boost::wave Boost::thread Boost::filesystem)
+# <mpl.h> and the other shipped headers, searched last for #include <...>.
+set_source_files_properties(preprocess.cpp PROPERTIES COMPILE_DEFINITIONS "MPSIM_MPL_INCLUDE_DIR=\"${CMAKE_CURRENT_SOURCE_DIR}/include\"")
 
 add_library(mpsim_mplc STATIC listing.cpp)
 target_link_libraries(mpsim_mplc PUBLIC mpsim_mplc_front mpsim_core)

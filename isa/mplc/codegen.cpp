@@ -2057,6 +2057,13 @@ class Gen {
     return t.substr(sp + 1, comma - sp - 1) == t.substr(comma + 2);
   }
 
+  // A position in the source as the assembler records it: the original file and line of a
+  // preprocessed line.
+  std::string loc_directive(Loc l) const {
+    return "        .loc " + quote(src_.origin_path(l.line)) + ", " + std::to_string(src_.origin_line(l.line)) + ", " +
+           std::to_string(l.col) + "\n";
+  }
+
   std::string render(const std::vector<Line>& ls) {
     std::string o;
     Loc last{};
@@ -2064,7 +2071,7 @@ class Gen {
       if (l.k == Line::Label) {
         // A function's label takes its position too, so that listings show the header first.
         if (opt_.emit_loc && &l == &ls.front() && l.loc.line) {
-          o += "        .loc " + quote(src_.path()) + ", " + std::to_string(l.loc.line) + ", " + std::to_string(l.loc.col) + "\n";
+          o += loc_directive(l.loc);
           last = l.loc;
         }
         o += l.text + ":\n";
@@ -2072,7 +2079,7 @@ class Gen {
       }
       if (l.k == Line::Comment) { o += "; " + l.text + "\n"; continue; }
       if (opt_.emit_loc && l.loc.line && (l.loc.line != last.line || l.loc.col != last.col)) {
-        o += "        .loc " + quote(src_.path()) + ", " + std::to_string(l.loc.line) + ", " + std::to_string(l.loc.col) + "\n";
+        o += loc_directive(l.loc);
         last = l.loc;
       }
       o += "        " + l.text + "\n";

@@ -5,11 +5,15 @@
 #include "isa/mplc/lexer.h"
 #include "isa/mplc/mplc.h"
 #include "isa/mplc/parser.h"
+#include "isa/mplc/preprocess.h"
 
 namespace mpsim::mplc {
 
-std::string compile(const SourceFile& src, const CompileOptions& opt, Diagnostics& diags) {
+std::string compile(const SourceFile& original, const CompileOptions& opt, Diagnostics& diags) {
   size_t errors_before = diags.error_count();
+  // Every later stage reads the preprocessed text; its lines name their original places.
+  SourceFile src = preprocess(original, opt.preprocessor, diags);
+  if (diags.error_count() > errors_before) return "";
   std::vector<Token> tokens = lex(src, diags);
   Unit unit;
   parse(src, tokens, unit, diags);

@@ -86,7 +86,8 @@ class Lexer {
         continue;
       }
       if (c == '#') {
-        error(t.loc, "the preprocessor is not supported: use `const` for constants");
+        // Directives are the preprocessor's; a '#' the lexer sees is not at a line's start.
+        error(t.loc, "a '#' outside a preprocessor directive: a directive (#define, #include, #if ...) begins its line");
         while (i_ < s_.size() && s_[i_] != '\n') advance(1);
         continue;
       }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <map>
 #include <memory>
 #include <vector>
 #include <sstream>
@@ -101,7 +102,7 @@ std::string listing(const SourceFile& src, const CompileOptions& opt, Diagnostic
     line_totals.resize(src.line_count() + 1);
     for (size_t pc = 0; pc < prog.code.size() && pc < measured->instructions.size(); ++pc) {
       uint32_t ln = prog.pos[pc].line;
-      if (ln >= line_totals.size()) continue;
+      if (ln >= line_totals.size() || prog.files[prog.pos[pc].file] != src.path()) continue;
       line_totals[ln].executions = std::max(line_totals[ln].executions, measured->instructions[pc].executions);
       line_totals[ln].cycles += measured->instructions[pc].cycles;
     }
@@ -130,13 +131,33 @@ std::string listing(const SourceFile& src, const CompileOptions& opt, Diagnostic
   size_t k = 0;             // instruction index in prog.code
   uint32_t printed = 0;     // source lines shown so far
   uint32_t current = 0;
+  std::string current_file = src.path();
+  std::map<std::string, std::unique_ptr<SourceFile>> included;
   while (std::getline(in, line)) {
     std::string t = trim(line);
     if (t.rfind(".loc", 0) == 0) {
       // .loc "file", line, col
-      size_t q = t.rfind('"');
+      size_t q0 = t.find('"'), q = t.rfind('"');
       uint32_t ln = q == std::string::npos ? 0 : uint32_t(std::strtoul(t.c_str() + t.find(',', q) + 1, nullptr, 10));
-      if (ln && ln != current) {
+      std::string file = q0 < q ? t.substr(q0 + 1, q - q0 - 1) : src.path();
+      if (ln && file != src.path()) {
+        // A line of an included file: shown with its file's name, read once.
+        auto it = included.find(file);
+        if (it == included.end()) {
+          std::unique_ptr<SourceFile> f;
+          try {
+            f = std::make_unique<SourceFile>(SourceFile::read(file));
+          } catch (const UserError&) {
+          }
+          it = included.emplace(file, std::move(f)).first;
+        }
+        if (it->second && (file != current_file || ln != current)) out << "; " << file << ":" << ln << " | " << it->second->line(ln) << "\n";
+        current_file = file;
+        current = ln;
+        continue;
+      }
+      if (ln && (ln != current || file != current_file)) {
+        current_file = file;
         if (ln > printed) {
           for (uint32_t n = printed + 1; n <= ln; ++n) {
             std::string s(src.line(n));

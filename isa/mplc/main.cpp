@@ -24,6 +24,7 @@ constexpr const char* kDefaultMachine = "mp1-16k";
 
 const char* kUsage =
     "usage: mplc FILE.mpl [-o OUTPUT] [-S [--profile PROFILE.json]] [-O0|-O1|-O2] [--machine M] [--no-loc]\n"
+    "            [-D NAME[=VALUE]]... [-U NAME]... [-I DIR]...\n"
     "\n"
     "Compiles an MPL program (ANSI C with `plural`) to mpsim assembly.\n"
     "  -o OUTPUT     where to write (default: FILE.s; with -S: standard output; '-': standard output)\n"
@@ -37,7 +38,20 @@ const char* kUsage =
     "  --machine M   the target: register counts, memory sizes and costs (default mp1-16k;\n"
     "                mp1-1k ... mp1-16k, mp2-4k, mp2-16k or a .toml path)\n"
     "  --no-loc      no .loc directives (run-time errors then name assembly lines)\n"
+    "  -D NAME[=V]   define a macro for the C preprocessor that runs first (V defaults to 1);\n"
+    "                _MPL, __STDMPL__ and __MPSIM__ are predefined\n"
+    "  -U NAME       undefine a macro (after every -D)\n"
+    "  -I DIR        search DIR for #include files (\"...\" after the including file's\n"
+    "                directory; <...> before the shipped headers, <mpl.h>)\n"
     "  --version     print the version and exit\n";
+
+// -D, -U and -I in the order given.
+struct PreprocessOptionsHolder {
+  mplc::PreprocessOptions options;
+  void add(char kind, const std::string& value) {
+    (kind == 'D' ? options.defines : kind == 'U' ? options.undefines : options.include_dirs).push_back(value);
+  }
+};
 
 int usage_error(const std::string& msg) {
   std::fprintf(stderr, "mplc: error: %s\n(mplc --help)\n", msg.c_str());
@@ -48,6 +62,7 @@ int usage_error(const std::string& msg) {
 
 int main(int argc, char** argv) {
   std::string input, output, machine = kDefaultMachine, profile;
+  PreprocessOptionsHolder pp;
   bool listing = false, emit_loc = true, have_output = false;
   int level = 1;
   for (int i = 1; i < argc; ++i) {
@@ -65,6 +80,15 @@ int main(int argc, char** argv) {
       continue;
     }
     if (a.rfind("--machine=", 0) == 0) { machine = a.substr(10); continue; }
+    if (a == "-D" || a == "-U" || a == "-I") {
+      if (i + 1 >= argc) return usage_error(a + " needs a value");
+      pp.add(a[1], argv[++i]);
+      continue;
+    }
+    if (a.size() > 2 && (a.rfind("-D", 0) == 0 || a.rfind("-U", 0) == 0 || a.rfind("-I", 0) == 0)) {
+      pp.add(a[1], a.substr(2));
+      continue;
+    }
     if (!a.empty() && a[0] == '-' && a != "-") return usage_error("unknown option '" + a + "'");
     if (!input.empty()) return usage_error("one source file at a time ('" + input + "' and '" + a + "')");
     input = a;
@@ -76,6 +100,7 @@ int main(int argc, char** argv) {
     SourceFile src = SourceFile::read(input);
     mplc::CompileOptions opt = mplc::options_for(model, level);
     opt.emit_loc = emit_loc;
+    opt.preprocessor = pp.options;
     std::unique_ptr<MeasuredProfile> measured;
     if (!profile.empty()) measured = std::make_unique<MeasuredProfile>(read_profile_file(profile));
     Diagnostics diags;

@@ -15,6 +15,7 @@
 
 #include "isa/assembler.h"
 #include "isa/diagnostics.h"
+#include "isa/mplc/preprocess.h"
 #include "isa/program.h"
 
 namespace mpsim {
@@ -43,6 +44,8 @@ struct CompileOptions {
   uint32_t acu_memory_bytes = 0;
   // `.loc` directives, so that run-time errors and listings point at MPL source lines.
   bool emit_loc = true;
+  // -D, -U and -I of the C preprocessor that runs first (isa/mplc/preprocess.h).
+  PreprocessOptions preprocessor;
   // The machine whose costs annotated listings print (listing() needs it; compile() does not).
   const MachineModel* machine = nullptr;
 

@@ -64,7 +64,8 @@ SourceKind source_kind(const std::string& path) {
 }
 
 // A program image, assembly or MPL (compiled on the fly at `opt_level`).
-isa::Program load_program(const std::string& path, const MachineModel* m, int opt_level = 1) {
+isa::Program load_program(const std::string& path, const MachineModel* m, int opt_level = 1,
+                          const mplc::PreprocessOptions& pp = {}) {
   if (isa::is_program_file(path)) return isa::read_program_file(path);
   SourceFile src = SourceFile::read(path);  // first: a missing file is better named as missing
   SourceKind kind = source_kind(path);
@@ -72,6 +73,7 @@ isa::Program load_program(const std::string& path, const MachineModel* m, int op
 #ifdef MPSIM_HAVE_MPLC
     if (!m) throw UserError(path + ": error: compiling MPL needs a machine model");
     mplc::CompileOptions opt = mplc::options_for(*m, opt_level);
+    opt.preprocessor = pp;
     Diagnostics d;
     isa::Program p = mplc::compile_program(src, opt, d);
     if (d.has_errors()) throw UserError(d.format());
@@ -118,7 +120,10 @@ int cmd_run(int argc, char** argv) {
       ("heatmap-op", po::value<int64_t>()->default_value(-1), "which router operation (from 0); default: the one that took the most cycles")
       ("heatmap-of", po::value<std::string>()->default_value("load"), "what the heat map shows: load (messages sent per cluster), dst-load (received), blocked (refused attempts)")
       ("quiet,q", "print only the program's console output")
-      ("opt,O", po::value<int>()->default_value(1), "MPL programs: the compiler's optimisation level, 0, 1 or 2");
+      ("opt,O", po::value<int>()->default_value(1), "MPL programs: the compiler's optimisation level, 0, 1 or 2")
+      ("define,D", po::value<std::vector<std::string>>()->composing(), "MPL programs: define a macro for the C preprocessor, NAME or NAME=VALUE (repeatable)")
+      ("undefine,U", po::value<std::vector<std::string>>()->composing(), "MPL programs: undefine a macro (repeatable)")
+      ("include-dir,I", po::value<std::vector<std::string>>()->composing(), "MPL programs: search this directory for #include files (repeatable)");
   cli::add_kernel_options(desc);
   po::positional_options_description pos;
   pos.add("program", 1);
@@ -160,7 +165,10 @@ int cmd_run(int argc, char** argv) {
   std::string prog_path = vm["program"].as<std::string>();
   int opt_level = vm["opt"].as<int>();
   if (opt_level < 0 || opt_level > 2) throw UserError("mpsim run: error: -O takes 0, 1 or 2");
-  isa::Program prog = load_program(prog_path, &model, opt_level);
+  mplc::PreprocessOptions pp;
+  for (auto [name, list] : {std::pair{"define", &pp.defines}, {"undefine", &pp.undefines}, {"include-dir", &pp.include_dirs}})
+    if (vm.count(name)) *list = vm[name].as<std::vector<std::string>>();
+  isa::Program prog = load_program(prog_path, &model, opt_level, pp);
 
   // Made before the session, which writes the program's output through its guard.
   std::unique_ptr<cli::ProgressLine> progress = cli::ProgressLine::on_stderr(progress_mode);

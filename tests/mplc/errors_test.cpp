@@ -56,7 +56,8 @@ TEST(Errors, LexicalErrors) {
   expect_error("void main() { printf(\"abc); }", 1, 22, "unterminated string");
   expect_error("void main() { int x = 0x; }", 1, 23, "hexadecimal constant without digits");
   expect_error("void main() { int x = 099; }", 1, 23, "invalid digit '9' in an octal constant");
-  expect_error("#include <mpl.h>\nvoid main() {}", 1, 1, "the preprocessor is not supported");
+  expect_error("#include \"no_such_header.h\"\nvoid main() {}", 1, 1, "could not find include file: no_such_header.h");
+  expect_error("void main() { int x = 1 # 2; }", 1, 25, "a '#' outside a preprocessor directive");
   expect_error("void main() { int x = 1z; }", 1, 23, "invalid suffix 'z'");
 }
 
