@@ -882,7 +882,8 @@ class Checker {
         coerce(x.args[0], x.type);
         x.plural = x.args[0]->plural;
         if ((b == Builtin::Sin || b == Builtin::Cos) && x.plural) {
-          err(x.loc, "'" + x.name + "' runs on the ACU only: the PEs have no sine or cosine (tabulate it in a plural array)");
+          err(x.loc, "'" + x.name + "' runs on the ACU only: the PEs have no sine or cosine in hardware; #include <pmath.h> and call p_" + x.name +
+                         " (a polynomial on the PEs, its cost in the listing)");
           x.type = TypeTable::error();
           return;
         }
