@@ -13,16 +13,7 @@ using namespace mpsim::test;
 
 namespace {
 
-const char* kExamples[] = {"hello", "reduce", "scan", "bitonic", "oddeven", "cannon", "convolution", "transpose", "histogram", "permutation"};
-
-std::string read(const std::string& path) {
-  std::ifstream in(path);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::string example_source(const std::string& name) { return read(std::string(MPSIM_SOURCE_DIR) + "/programs/examples/" + name + ".mpl"); }
+std::string example_source(const std::string& name) { return read_text(std::string(MPSIM_SOURCE_DIR) + "/programs/examples/" + name + ".mpl"); }
 std::string golden_path(const std::string& name) { return std::string(MPSIM_SOURCE_DIR) + "/tests/mplc/golden/" + name + ".out"; }
 
 class Example : public ::testing::TestWithParam<const char*> {};
@@ -36,7 +27,7 @@ TEST_P(Example, MatchesItsGoldenOutputAtEveryLevel) {
   MplRun r = run_levels(src, "mp1-1k");
   std::string got = mask_times(r.console);
   if (std::getenv("MPLC_UPDATE_GOLDEN")) std::ofstream(golden_path(name)) << got;
-  EXPECT_EQ(got, read(golden_path(name))) << name;
+  EXPECT_EQ(got, read_text(golden_path(name))) << name;
 }
 
 TEST_P(Example, RunsOnTheOtherMachines) {

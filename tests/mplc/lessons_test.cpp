@@ -13,13 +13,6 @@ using namespace mpsim::test;
 
 namespace {
 
-std::string read(const std::string& path) {
-  std::ifstream in(path);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 const std::string kDir = std::string(MPSIM_SOURCE_DIR) + "/programs/examples/";
 
 struct Lesson {
@@ -51,7 +44,7 @@ struct Lesson {
 
 Lesson run_lesson(const std::string& name, const std::string& machine = "mp1-16k") {
   Lesson s;
-  s.src = read(kDir + name + ".mpl");
+  s.src = read_text(kDir + name + ".mpl");
   isa::Program p = compile_mpl(s.src, 1, model(machine));
   s.profile = RunProfile(p.code.size());
   s.dpu = std::make_unique<TestDpu>(model(machine), std::move(p), Fidelity::Cycle);
@@ -62,7 +55,7 @@ Lesson run_lesson(const std::string& name, const std::string& machine = "mp1-16k
 }
 
 const std::string& readme() {
-  static const std::string text = read(kDir + "README.md");
+  static const std::string text = read_text(kDir + "README.md");
   return text;
 }
 

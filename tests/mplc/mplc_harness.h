@@ -6,9 +6,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <fstream>
 #include <functional>
 #include <memory>
 #include <regex>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -18,6 +20,18 @@
 #include "tests/sim/harness.h"
 
 namespace mpsim::test {
+
+// The teaching programs of programs/examples/ with a golden output (the lessons have their own test).
+inline constexpr const char* kExamples[] = {"hello",   "reduce",      "scan",      "bitonic",   "oddeven",
+                                            "cannon",  "convolution", "transpose", "histogram", "permutation"};
+
+// A whole text file ("" when it cannot be read: the test's own expectations then fail).
+inline std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
 
 // The fewest registers the compiler accepts: every expression spills, every save path runs.
 inline isa::AsmTarget starved_target() { return mplc::CompileOptions::smallest_target(); }

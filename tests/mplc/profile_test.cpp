@@ -14,15 +14,6 @@ using namespace mpsim::test;
 
 namespace {
 
-const char* kExamples[] = {"hello", "reduce", "scan", "bitonic", "oddeven", "cannon", "convolution", "transpose", "histogram", "permutation"};
-
-std::string read(const std::string& path) {
-  std::ifstream in(path);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 struct ProfiledRun {
   std::unique_ptr<TestDpu> dpu;
   RunProfile profile;
@@ -76,7 +67,7 @@ void main() {
 
 TEST(Profile, LineCyclesSumToTheRunOnEveryExampleAndLevel) {
   for (const char* name : kExamples) {
-    std::string src = read(std::string(MPSIM_SOURCE_DIR) + "/programs/examples/" + name + ".mpl");
+    std::string src = read_text(std::string(MPSIM_SOURCE_DIR) + "/programs/examples/" + name + ".mpl");
     for (int level : {0, 1, 2}) {
       ProfiledRun r = run_profiled(src, level, "mp1-1k");
       std::vector<LineProfile> lines = profile_by_line(r.dpu->prog, r.profile);
@@ -93,7 +84,7 @@ TEST(Profile, LineCyclesSumToTheRunOnEveryExampleAndLevel) {
 }
 
 TEST(Profile, TheSumHoldsUnderEveryTimingReadingAndOnTheMp2) {
-  std::string src = read(std::string(MPSIM_SOURCE_DIR) + "/programs/examples/permutation.mpl");
+  std::string src = read_text(std::string(MPSIM_SOURCE_DIR) + "/programs/examples/permutation.mpl");
   for (const char* machine : {"mp1-1k", "mp2-4k"})
     for (Fidelity f : {Fidelity::Analytic, Fidelity::Cycle}) {
       ProfiledRun r = run_profiled(src, 1, machine, f);
@@ -120,7 +111,7 @@ TEST(Profile, ExecutionsAreTheTripCountsTheProgramFixes) {
 }
 
 TEST(Profile, ProfilingChangesNoCycle) {
-  std::string src = read(std::string(MPSIM_SOURCE_DIR) + "/programs/examples/histogram.mpl");
+  std::string src = read_text(std::string(MPSIM_SOURCE_DIR) + "/programs/examples/histogram.mpl");
   ProfiledRun with = run_profiled(src, 1, "mp1-1k");
   MplRun without = run_program(compile_mpl(src, 1, model("mp1-1k")), "mp1-1k", Fidelity::Cycle);
   EXPECT_EQ(with.dpu->stats.total_cycles, without.cycles);
