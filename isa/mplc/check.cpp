@@ -666,10 +666,11 @@ class Checker {
     coerce(x.b, T_(TK::Int));
     if (x.b->plural && !x.a->plural)
       err(x.b->loc, "a plural index cannot select from a singular array (it lives in the ACU's memory): make the array plural");
+    // A constant index is checked here, at every level (a variable one at run time, --check-bounds).
     if (x.b->has_value) {
       int64_t i = fold::as_int64(x.b->value, DataType::I32);
       if (i < 0 || uint64_t(i) >= x.a->type->count)
-        warn(x.b->loc, "index " + std::to_string(i) + " is outside the array (" + std::to_string(x.a->type->count) + " elements)");
+        err(x.b->loc, "index " + std::to_string(i) + " is outside the array (" + std::to_string(x.a->type->count) + " elements)");
     }
     x.type = x.a->type->elem;
     x.plural = x.a->plural || x.b->plural;

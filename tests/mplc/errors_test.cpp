@@ -77,6 +77,17 @@ TEST(Errors, NamesAndTypes) {
   expect_error("void main() { int __x; }", 1, 19, "names beginning with '__' are reserved");
 }
 
+// A constant index is checked when the program compiles, whatever the level; a variable one at
+// run time (--check-bounds, bounds_test.cpp).
+TEST(Errors, ConstantIndicesOutOfTheirArray) {
+  expect_error("plural int a[4];\nvoid main() { a[4] = 1; }", 2, 17, "index 4 is outside the array (4 elements)");
+  expect_error("int a[4];\nvoid main() { int x = a[-1]; }", 2, 25, "index -1 is outside the array (4 elements)");
+  expect_error("const int k = 3;\nint g[2][3];\nvoid main() { g[1][k] = 0; }", 3, 20, "index 3 is outside the array (3 elements)");
+  expect_error("plural int p[8];\nvoid main() { int s = proc[0].p[8]; }", 2, 33, "index 8 is outside the array (8 elements)");
+  Result r = compile_errors("int a[4];\nvoid main() { a[0] = a[3]; }");
+  EXPECT_EQ(r.errors, 0u) << r.text;
+}
+
 TEST(Errors, PluralValuesReachTheAcuOnlyThroughReductionsOrProc) {
   expect_error("void main() { int s; plural int p; s = p; }", 1, 38, "a plural value cannot flow into singular 's'");
   expect_error("void main() { int s = iproc; }", 1, 23, "a plural value cannot initialise a singular variable");
