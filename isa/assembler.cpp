@@ -176,8 +176,10 @@ class Assembler {
       } catch (const LineError& e) {
         diags_.error(src_, ln, e.col, e.msg);
         fixups_.resize(fixups_before);
+        pending_array_.reset();  // it must not land on a later instruction
       }
     }
+    if (pending_array_) diags_.error(src_, pending_array_->line, pending_array_->col, ".array is not followed by an instruction");
     resolve();
     return std::move(prog_);
   }
@@ -251,6 +253,7 @@ class Assembler {
       loc_ = SourcePos{fi, uint32_t(ln), uint32_t(col)};
       return;
     }
+    if (name == ".array") { array_directive(d); return; }
     if (name == ".equ") {
       const Token& n = expect(Tok::Ident, "a name");
       expect(Tok::Comma, "','");
@@ -311,6 +314,79 @@ class Assembler {
       return;
     }
     fail(d.col, "unknown directive '" + name + "'");
+  }
+
+  // .array "NAME", [BASE], ELEM, COUNT: the next instruction reaches this array through a
+  // computed address (debug information for the bounds check; Program::arrays). BASE is a data
+  // label, a number, or a singular register (the frame the array lives in), each with an offset.
+  void array_directive(const Token& d) {
+    if (pending_array_) fail(d.col, "two .array directives for one instruction (the first is on line " + std::to_string(pending_array_->line) + ")");
+    if (section_ != Section::Text) fail(d.col, ".array describes the next instruction: it belongs in .text");
+    PendingArray pa;
+    pa.line = line_;
+    pa.col = d.col;
+    pa.a.name = expect(Tok::String, "the array's name").text;
+    expect(Tok::Comma, "','");
+    expect(Tok::LBracket, "'[' (the array's base address)");
+    int64_t offset = 0;
+    for (bool first = true; !at(Tok::RBracket); first = false) {
+      int sign = 1;
+      if (!first) {
+        if (at(Tok::Plus)) next();
+        else if (at(Tok::Minus)) { next(); sign = -1; }
+        else fail(peek().col, "expected '+', '-' or ']'");
+      } else if (at(Tok::Minus)) { next(); sign = -1; }
+      const Token& t = peek();
+      if (t.kind == Tok::Ident && is_register_name(t.text)) {
+        if (sign < 0) fail(t.col, "a register cannot be subtracted in an address");
+        if (pa.a.base_reg != kNoReg) fail(t.col, "an array's base takes one singular register");
+        pa.a.base_reg = reg('s', next());
+      } else if (t.kind == Tok::Number) {
+        next();
+        int64_t v;
+        if (looks_float(t.text) || !parse_int_literal(t.text, &v)) fail(t.col, "'" + t.text + "' is not an integer offset");
+        offset = wrapping_add(offset, v, sign);
+      } else if (t.kind == Tok::Ident) {
+        next();
+        if (auto e = equs_.find(t.text); e != equs_.end()) offset = wrapping_add(offset, e->second, sign);
+        else {
+          if (!pa.symbol.empty()) fail(t.col, "an address may name one label only");
+          if (sign < 0) fail(t.col, "a label cannot be negated");
+          pa.symbol = t.text;
+          pa.symbol_col = t.col;
+        }
+      } else {
+        fail(t.col, t.kind == Tok::End ? "expected ']' at end of line" : "unexpected '" + t.text + "' in an address");
+      }
+    }
+    next();  // ]
+    if (offset < INT32_MIN || offset > UINT32_MAX) fail(d.col, "address offset out of range");
+    pa.a.base_offset = uint32_t(offset);
+    expect(Tok::Comma, "','");
+    int64_t elem = int_literal("the element size in bytes");
+    expect(Tok::Comma, "','");
+    const Token& count_token = peek();
+    int64_t count = int_literal("the element count");
+    if (elem < 1 || elem > UINT32_MAX) fail(d.col, "an element size of at least one byte");
+    if (count < 1 || count > UINT32_MAX || uint64_t(elem) * uint64_t(count) > (uint64_t(1) << 32))
+      fail(count_token.col, "an array of 1 to 2^32 bytes");
+    pa.a.elem_bytes = uint32_t(elem);
+    pa.a.count = uint32_t(count);
+    pending_array_ = std::move(pa);
+  }
+
+  // The instruction just assembled takes the waiting .array: it must reach memory through an
+  // address, ACU memory (sld, sst) or PE memory (the plural, router and proc[] accesses).
+  void attach_array(const Instr& in, uint32_t col) {
+    PendingArray pa = std::move(*pending_array_);
+    pending_array_.reset();
+    pa.a.section = memory_reached(in.op);
+    if (pa.a.section == Section::Text)
+      fail(col, std::string("the .array on line ") + std::to_string(pa.line) + " describes a memory access, and " +
+                    op_info(in.op).mnemonic + " makes none through an address");
+    pa.a.pc = uint32_t(prog_.code.size());
+    prog_.arrays.push_back(pa.a);
+    if (!pa.symbol.empty()) array_bases_.push_back({prog_.arrays.size() - 1, pa.symbol, pa.line, pa.symbol_col});
   }
 
   int64_t int_literal(const char* what) {
@@ -537,6 +613,7 @@ class Assembler {
     }
     std::string problem = validate(in);
     if (!problem.empty()) fail(head.col, problem);
+    if (pending_array_) attach_array(in, head.col);
     prog_.code.push_back(in);
     prog_.pos.push_back(loc_.line ? loc_ : SourcePos{0, line_, head.col});
   }
@@ -653,6 +730,18 @@ class Assembler {
         for (unsigned i = 0; i < f.bytes; ++i) sec[f.index + i] = uint8_t(uint64_t(v) >> (8 * i));
       }
     }
+    for (const ArrayBase& b : array_bases_) {
+      ArrayAccess& a = prog_.arrays[b.array];
+      auto it = prog_.symbols.find(b.symbol);
+      if (it == prog_.symbols.end()) {
+        diags_.error(src_, b.line, b.col, "undefined label '" + b.symbol + "'");
+      } else if (it->second.section != a.section) {
+        diags_.error(src_, b.line, b.col, "'" + b.symbol + "' is not a label of " +
+                                              (a.section == Section::Data ? ".data (the instruction reaches ACU memory)" : ".pdata (the instruction reaches PE memory)"));
+      } else {
+        a.base_offset += it->second.value;
+      }
+    }
     if (!entry_symbol_.empty()) {
       auto it = prog_.symbols.find(entry_symbol_);
       if (it == prog_.symbols.end() || it->second.section != Section::Text)
@@ -674,6 +763,19 @@ class Assembler {
   Section section_ = Section::Text;
   SourcePos loc_{};
   std::vector<Fixup> fixups_;
+  // .array: the directive waiting for its instruction, and the bases that name a label.
+  struct PendingArray {
+    ArrayAccess a;
+    std::string symbol;
+    uint32_t line = 0, col = 0, symbol_col = 0;
+  };
+  std::optional<PendingArray> pending_array_;
+  struct ArrayBase {
+    size_t array;
+    std::string symbol;
+    uint32_t line, col;
+  };
+  std::vector<ArrayBase> array_bases_;
   std::map<std::string, int64_t> equs_;
   std::string entry_symbol_;
   uint32_t entry_col_ = 0, entry_line_ = 0;

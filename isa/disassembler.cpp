@@ -143,6 +143,12 @@ void data_lines(std::ostringstream& out, const std::vector<uint8_t>& bytes, Sect
 
 }  // namespace
 
+std::string array_directive(const ArrayAccess& a) {
+  std::string base = a.base_reg == kNoReg ? std::to_string(a.base_offset)
+                                          : "s" + std::to_string(a.base_reg) + (a.base_offset ? " + " + std::to_string(a.base_offset) : "");
+  return ".array " + quote(a.name) + ", [" + base + "], " + std::to_string(a.elem_bytes) + ", " + std::to_string(a.count);
+}
+
 std::string disassemble_instr(const Instr& in, const Program* prog) { return instr_text(in, prog, nullptr); }
 
 std::string disassemble(const Program& prog) {
@@ -171,8 +177,11 @@ std::string disassemble(const Program& prog) {
   std::string entry = labels.count(prog.entry) ? labels[prog.entry] : "";
   if (entry.empty() && !prog.code.empty()) { entry = "L" + std::to_string(prog.entry); labels[prog.entry] = entry; }
   if (!entry.empty()) out << "        .entry " << entry << "\n";
+  auto array = prog.arrays.begin();
   for (uint32_t pc = 0; pc < prog.code.size(); ++pc) {
     if (auto it = labels.find(pc); it != labels.end()) out << it->second << ":\n";
+    while (array != prog.arrays.end() && array->pc < pc) ++array;
+    if (array != prog.arrays.end() && array->pc == pc) out << "        " << array_directive(*array) << "\n";
     out << "        " << instr_text(prog.code[pc], &prog, &labels) << "\n";
   }
   if (auto it = labels.find(uint32_t(prog.code.size())); it != labels.end()) out << it->second << ":\n";

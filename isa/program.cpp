@@ -15,7 +15,20 @@ namespace {
 // is not a program image.
 constexpr uint64_t kMaxProgramImageBytes = uint64_t{1} << 28;
 
-constexpr char kMagic[8] = {'M', 'P', 'S', 'I', 'M', 'G', '0', '1'};
+// "MPSIMG" and two digits of format version. 02 added the arrays (debug information for the
+// bounds check) after the symbols; an 01 image reads as a program without them.
+constexpr char kMagic[8] = {'M', 'P', 'S', 'I', 'M', 'G', '0', '2'};
+constexpr size_t kMagicPrefix = 6;
+constexpr int kFirstVersion = 1, kVersion = 2;
+
+// The format version of an image's first 8 bytes, 0 when they are not an mpsim image's, -1 when
+// they are but the version is not two digits.
+int image_version(const uint8_t* head) {
+  if (std::memcmp(head, kMagic, kMagicPrefix) != 0) return 0;
+  char hi = char(head[6]), lo = char(head[7]);
+  if (hi < '0' || hi > '9' || lo < '0' || lo > '9') return -1;
+  return (hi - '0') * 10 + (lo - '0');
+}
 
 struct Writer {
   std::vector<uint8_t> out;
@@ -58,7 +71,47 @@ void write_content(Writer& w, const Program& p) {
   w.bytes(p.pe_data);
 }
 
+// The arrays table (format 02): pcs inside the code and increasing, a data section, an element
+// of at least one byte and an array that fits the 32-bit address space.
+void read_arrays(Reader& r, Program& p, const std::string& what) {
+  uint32_t n = r.count(28);
+  p.arrays.resize(n);
+  for (uint32_t i = 0; i < n; ++i) {
+    ArrayAccess& a = p.arrays[i];
+    a.pc = r.u32();
+    a.name = r.str();
+    uint32_t section = r.u32(), base_reg = r.u32();
+    a.base_offset = r.u32();
+    a.elem_bytes = r.u32();
+    a.count = r.u32();
+    auto bad = [&](const std::string& why) {
+      return UserError(what + ": error: array record " + std::to_string(i) + " ('" + a.name + "') is damaged: " + why);
+    };
+    if (a.pc >= p.code.size()) throw bad("instruction " + std::to_string(a.pc) + " is outside the code");
+    if (i && a.pc <= p.arrays[i - 1].pc) throw bad("instructions out of order");
+    if (section != uint32_t(Section::Data) && section != uint32_t(Section::PData)) throw bad("not a data section");
+    if (memory_reached(p.code[a.pc].op) != static_cast<Section>(section))
+      throw bad("instruction " + std::to_string(a.pc) + " does not reach " + (section == uint32_t(Section::Data) ? "ACU" : "PE") + " memory");
+    if (base_reg > kNoReg) throw bad("base register " + std::to_string(base_reg));
+    if (a.elem_bytes == 0 || uint64_t(a.elem_bytes) * a.count > (uint64_t(1) << 32)) throw bad("size out of range");
+    a.section = static_cast<Section>(section);
+    a.base_reg = uint8_t(base_reg);
+  }
+}
+
 }  // namespace
+
+Section memory_reached(Opcode op) {
+  switch (op_info(op).format) {
+    case Format::S_LD: case Format::S_ST:
+      return Section::Data;
+    case Format::P_LD: case Format::P_ST: case Format::P_LDX: case Format::P_STX:
+    case Format::R_SEND: case Format::R_FETCH: case Format::S_LDP: case Format::S_STP:
+      return Section::PData;
+    default:
+      return Section::Text;
+  }
+}
 
 std::string Program::where(uint32_t pc) const {
   if (pc < pos.size() && pos[pc].line && pos[pc].file < files.size()) {
@@ -83,13 +136,29 @@ std::vector<uint8_t> Program::serialize() const {
   for (const auto& s : pos) { w.u32(s.file); w.u32(s.line); w.u32(s.col); }
   w.u32(uint32_t(symbols.size()));
   for (const auto& [name, sym] : symbols) { w.str(name); w.u32(uint32_t(sym.section)); w.u32(sym.value); }
+  w.u32(uint32_t(arrays.size()));
+  for (const ArrayAccess& a : arrays) {
+    w.u32(a.pc);
+    w.str(a.name);
+    w.u32(uint32_t(a.section));
+    w.u32(a.base_reg);
+    w.u32(a.base_offset);
+    w.u32(a.elem_bytes);
+    w.u32(a.count);
+  }
   return w.out;
 }
 
 Program Program::deserialize(const std::vector<uint8_t>& bytes, const std::string& what) {
   Reader r{bytes, 0, what};
   r.need(8);
-  if (std::memcmp(bytes.data(), kMagic, 8) != 0) throw UserError(what + ": error: not an mpsim program image");
+  const int version = image_version(bytes.data());
+  if (version == 0) throw UserError(what + ": error: not an mpsim program image");
+  if (version < 0) throw UserError(what + ": error: not an mpsim program image (its format version is not two digits)");
+  if (version < kFirstVersion || version > kVersion)
+    throw UserError(what + ": error: program image format " + std::string(bytes.begin() + 6, bytes.begin() + 8) +
+                    " is not one this mpsim reads (01 to " + std::string(kMagic + 6, kMagic + 8) +
+                    "): made by another version of mpsim? Assemble or compile the program again");
   r.at = 8;
   Program p;
   p.entry = r.u32();
@@ -120,6 +189,7 @@ Program Program::deserialize(const std::vector<uint8_t>& bytes, const std::strin
     s.value = r.u32();
     p.symbols[name] = s;
   }
+  if (version >= 2) read_arrays(r, p, what);
   if (p.pos.size() != p.code.size()) p.pos.assign(p.code.size(), SourcePos{});
   if (p.entry >= p.code.size() && !p.code.empty())
     throw UserError(what + ": error: entry point outside the code");
@@ -140,7 +210,8 @@ bool is_program_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   char head[8] = {};
   in.read(head, 8);
-  return in && std::memcmp(head, kMagic, 8) == 0;
+  // Any version: an image this mpsim cannot read is refused as one, not taken for a source file.
+  return in && std::memcmp(head, kMagic, kMagicPrefix) == 0;
 }
 
 }  // namespace mpsim::isa

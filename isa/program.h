@@ -1,6 +1,7 @@
 // A program image: what the assembler produces and the machine loads. Code, the string table
 // (print, phase), the initial ACU memory, the initial PE memory (the same on every PE), the
-// entry point, and for people: symbols and the source position of every instruction.
+// entry point, and for people and tools: symbols, the source position of every instruction, and
+// the arrays that instructions reach through computed addresses (for --check-bounds).
 #pragma once
 
 #include <cstdint>
@@ -24,6 +25,20 @@ struct Symbol {
   uint32_t value;  // instruction index (text) or byte address (data, pdata)
 };
 
+// Debug information for the bounds check: one instruction that reaches an array through a
+// computed address (a variable index), and the array it was compiled to reach. Not machine-
+// visible: the machine runs the same with or without it. The array occupies
+// [base, base + count * elem_bytes) where base is base_offset plus, for an array in a frame, the
+// value its frame register (base_reg) holds when the instruction runs (kNoReg: a global).
+struct ArrayAccess {
+  uint32_t pc = 0;
+  std::string name;                  // as the source names it: "buf", "grid[2]", "s.vals"
+  Section section = Section::PData;  // Data: ACU memory; PData: PE memory
+  uint8_t base_reg = kNoReg;
+  uint32_t base_offset = 0;
+  uint32_t elem_bytes = 1, count = 0;
+};
+
 struct Program {
   std::vector<Instr> code;
   std::vector<SourcePos> pos;            // one per instruction
@@ -33,18 +48,26 @@ struct Program {
   std::vector<uint8_t> pe_data;          // PE memory from address 0, on every PE
   uint32_t entry = 0;
   std::map<std::string, Symbol> symbols;
+  std::vector<ArrayAccess> arrays;       // by pc, at most one per instruction
 
   // "file:line:col" of an instruction, or "pc N" when unknown.
   std::string where(uint32_t pc) const;
 
-  // The machine-visible content, without symbols and positions: two programs that load the
-  // same way have equal images.
+  // The machine-visible content, without symbols, positions and arrays: two programs that load
+  // the same way have equal images.
   std::vector<uint8_t> image_bytes() const;
 
-  // Serialisation of the whole program, symbols and positions included.
+  // Serialisation of the whole program, symbols, positions and arrays included, in the current
+  // format; deserialize() also reads images of the earlier format (no arrays) and refuses newer
+  // ones by their version.
   std::vector<uint8_t> serialize() const;
   static Program deserialize(const std::vector<uint8_t>& bytes, const std::string& what);  // throws UserError
 };
+
+// The memory an instruction reaches through an address it computes, where an ArrayAccess may
+// describe it: ACU memory (Data) for sld and sst, PE memory (PData) for the plural, router and
+// proc[] accesses; Text for an instruction that makes no such access.
+Section memory_reached(Opcode op);
 
 void write_program_file(const Program& p, const std::string& path);
 Program read_program_file(const std::string& path);

@@ -128,3 +128,69 @@ TEST(Assembler, FloatLiterals) {
   EXPECT_TRUE(std::isinf(from_imm<float>(p.code[1].imm)));
   EXPECT_FLOAT_EQ(from_imm<float>(p.code[2].imm), 3.0f);
 }
+
+// .array: debug information for the bounds check, on the instruction after it.
+TEST(Assembler, ArrayDirectiveDescribesTheNextAccess) {
+  Program p = ok(
+      "        .pdata\n"
+      "pad:    .space 8\n"
+      "buf:    .space 16\n"
+      "        .data\n"
+      "tab:    .space 12\n"
+      "        .text\n"
+      "main:   pid p0, iproc\n"
+      "        .array \"buf\", [buf], 4, 4\n"
+      "        pldx.i32 p1, [p0 + buf]\n"
+      "        .array \"loc\", [s3 + 8], 2, 3\n"
+      "        .loc \"x.mpl\", 3, 5\n"
+      "again:  pstx.i16 p1, [p0 + s3 + 8]\n"
+      "        .array \"tab\", [tab + 4], 4, 2\n"
+      "        sld.i32 s4, [s5 + tab]\n"
+      "        .array \"far\", [16], 8, 1\n"
+      "        rfetch.i64 p2, p0, [p0 + 16]\n"
+      "        halt\n");
+  ASSERT_EQ(p.arrays.size(), 4u);
+  EXPECT_EQ(p.arrays[0].pc, 1u);
+  EXPECT_EQ(p.arrays[0].name, "buf");
+  EXPECT_EQ(p.arrays[0].section, Section::PData);
+  EXPECT_EQ(p.arrays[0].base_reg, kNoReg);
+  EXPECT_EQ(p.arrays[0].base_offset, 8u);
+  EXPECT_EQ(p.arrays[0].elem_bytes, 4u);
+  EXPECT_EQ(p.arrays[0].count, 4u);
+  EXPECT_EQ(p.arrays[1].pc, 2u);
+  EXPECT_EQ(p.arrays[1].base_reg, 3);
+  EXPECT_EQ(p.arrays[1].base_offset, 8u);
+  EXPECT_EQ(p.arrays[2].section, Section::Data);
+  EXPECT_EQ(p.arrays[2].base_offset, 4u);
+  EXPECT_EQ(p.arrays[3].pc, 4u);
+  // Debug information only: the same image as without the directives.
+  Program bare = ok(".pdata\npad: .space 8\nbuf: .space 16\n.data\ntab: .space 12\n.text\nmain: pid p0, iproc\npldx.i32 p1, [p0 + buf]\n"
+                    "again: pstx.i16 p1, [p0 + s3 + 8]\nsld.i32 s4, [s5 + tab]\nrfetch.i64 p2, p0, [p0 + 16]\nhalt\n");
+  EXPECT_EQ(p.image_bytes(), bare.image_bytes());
+  // The disassembly carries them and assembles back to the same records.
+  Program back = ok(disassemble(p));
+  ASSERT_EQ(back.arrays.size(), p.arrays.size());
+  for (size_t i = 0; i < p.arrays.size(); ++i) {
+    EXPECT_EQ(back.arrays[i].pc, p.arrays[i].pc);
+    EXPECT_EQ(back.arrays[i].name, p.arrays[i].name);
+    EXPECT_EQ(back.arrays[i].section, p.arrays[i].section);
+    EXPECT_EQ(back.arrays[i].base_reg, p.arrays[i].base_reg);
+    EXPECT_EQ(back.arrays[i].base_offset, p.arrays[i].base_offset);
+    EXPECT_EQ(back.arrays[i].elem_bytes, p.arrays[i].elem_bytes);
+    EXPECT_EQ(back.arrays[i].count, p.arrays[i].count);
+  }
+}
+
+TEST(Assembler, ArrayDirectiveMistakes) {
+  EXPECT_NE(errors(".array \"a\", [0], 4, 4\npadd.i32 p1, p0, 1\nhalt\n").find("t.s:2:1: error: the .array on line 1 describes a memory access, and padd makes none"),
+            std::string::npos);
+  EXPECT_NE(errors("halt\n.array \"a\", [0], 4, 4\n").find("t.s:2:1: error: .array is not followed by an instruction"), std::string::npos);
+  EXPECT_NE(errors(".array \"a\", [0], 4, 4\n.array \"b\", [0], 4, 4\nhalt\n").find("t.s:2:1: error: two .array directives for one instruction"),
+            std::string::npos);
+  EXPECT_NE(errors(".data\nt: .space 4\n.text\n.array \"t\", [t], 4, 1\npld.i32 p1, [t]\nhalt\n").find("'t' is not a label of .pdata"),
+            std::string::npos);
+  EXPECT_NE(errors(".array \"a\", [nowhere], 4, 4\npld.i32 p1, [0]\nhalt\n").find("undefined label 'nowhere'"), std::string::npos);
+  EXPECT_NE(errors(".array \"a\", [0], 0, 4\npld.i32 p1, [0]\nhalt\n").find("an element size of at least one byte"), std::string::npos);
+  EXPECT_NE(errors(".array \"a\", [0], 4, 0\npld.i32 p1, [0]\nhalt\n").find("an array of 1 to 2^32 bytes"), std::string::npos);
+  EXPECT_NE(errors(".array \"a\", [p1], 4, 4\npld.i32 p1, [0]\nhalt\n").find("expected a singular register"), std::string::npos);
+}

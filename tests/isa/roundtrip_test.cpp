@@ -73,3 +73,69 @@ TEST(RoundTrip, SerializedImagesReadBack) {
   std::vector<uint8_t> junk = {'M', 'P', 'S', 'I', 'M', 'G', '0', '1', 1};
   EXPECT_THROW(Program::deserialize(junk, "junk"), UserError);
 }
+
+// Format 02 carries the arrays (the bounds check's debug information); 01 images, made before
+// them, still load, as programs without arrays; a newer format is refused by its version.
+TEST(RoundTrip, ImagesKeepTheirArraysAndOldImagesStillLoad) {
+  Program p = assemble_or_throw(SourceFile("t.s", ".pdata\nbuf: .space 16\n.text\nmain: pid p0, iproc\n"
+                                                  ".array \"buf\", [buf], 4, 4\npstx.i32 p0, [p0 + buf]\n"
+                                                  ".array \"loc\", [s3 + 8], 2, 5\npldx.i16 p1, [p0 + s3 + 8]\nhalt\n"));
+  std::vector<uint8_t> bytes = p.serialize();
+  ASSERT_EQ(std::string(bytes.begin(), bytes.begin() + 8), "MPSIMG02");
+  Program q = Program::deserialize(bytes, "mem");
+  ASSERT_EQ(q.arrays.size(), 2u);
+  EXPECT_EQ(q.arrays[1].name, "loc");
+  EXPECT_EQ(q.arrays[1].base_reg, 3);
+  EXPECT_EQ(q.arrays[1].count, 5u);
+  EXPECT_EQ(q.serialize(), bytes);
+
+  // The same program as format 01 wrote it: no arrays table after the symbols.
+  Program without = p;
+  without.arrays.clear();
+  std::vector<uint8_t> old = without.serialize();
+  old.resize(old.size() - 4);  // the empty table's count
+  old[7] = '1';
+  Program o = Program::deserialize(old, "old.img");
+  EXPECT_TRUE(o.arrays.empty());
+  EXPECT_EQ(o.image_bytes(), p.image_bytes());
+  EXPECT_EQ(o.where(1), p.where(1));
+
+  // The fuzz corpus's images are format 01, written before the arrays.
+  Program corpus = read_program_file(std::string(MPSIM_SOURCE_DIR) + "/tests/fuzz/corpus/program/reduce.img");
+  EXPECT_FALSE(corpus.code.empty());
+  EXPECT_TRUE(corpus.arrays.empty());
+
+  std::vector<uint8_t> newer = bytes;
+  newer[7] = '7';
+  try {
+    Program::deserialize(newer, "new.img");
+    ADD_FAILURE() << "a format 07 image loaded";
+  } catch (const UserError& e) {
+    EXPECT_NE(std::string(e.what()).find("new.img: error: program image format 07 is not one this mpsim reads (01 to 02)"), std::string::npos) << e.what();
+  }
+}
+
+TEST(RoundTrip, DamagedArrayRecordsAreRefused) {
+  Program p = assemble_or_throw(SourceFile("t.s", ".pdata\nbuf: .space 16\n.text\nmain: pid p0, iproc\n"
+                                                  ".array \"buf\", [buf], 4, 4\npstx.i32 p0, [p0 + buf]\nhalt\n"));
+  auto refused = [&](const Program& bad) -> std::string {
+    try {
+      Program::deserialize(bad.serialize(), "bad.img");
+    } catch (const UserError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  Program bad = p;
+  bad.arrays[0].pc = 9;
+  EXPECT_NE(refused(bad).find("array record 0 ('buf') is damaged: instruction 9 is outside the code"), std::string::npos);
+  bad = p;
+  bad.arrays[0].pc = 0;  // pid reaches no memory
+  EXPECT_NE(refused(bad).find("instruction 0 does not reach PE memory"), std::string::npos);
+  bad = p;
+  bad.arrays[0].elem_bytes = 0;
+  EXPECT_NE(refused(bad).find("size out of range"), std::string::npos);
+  bad = p;
+  bad.arrays.push_back(p.arrays[0]);
+  EXPECT_NE(refused(bad).find("instructions out of order"), std::string::npos);
+}
