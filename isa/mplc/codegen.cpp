@@ -159,6 +159,18 @@ struct Storage {
   std::string label;
 };
 
+// The array a variable index reaches, for the bounds check (the .array directive): where it
+// starts (a label or a frame register, plus an offset), its element size and count. Several
+// variable indices into one array (a[i][j]) check the outermost array as a whole, counted in the
+// innermost elements when they divide it.
+struct ArrayRef {
+  std::string name;   // as the source names it: "buf", "grid[2]", "s.vals"
+  std::string label;  // a global's label, or empty
+  int frame_reg = -1; // a local's frame register (s2, s3), or -1
+  int64_t off = 0;
+  uint32_t elem = 0, count = 0;  // elem 0: no variable index, nothing to check
+};
+
 // A place in memory or a register.
 struct LV {
   enum K : uint8_t { Bad, Reg, Mem } k = Bad;
@@ -168,12 +180,16 @@ struct LV {
   int64_t off = 0;
   V sbase, pidx;        // a singular base register, a plural per-PE offset
   const Type* type = nullptr;
+  std::string path;     // the source's name for the place, for an ArrayRef
+  int frame_reg = -1;   // a local in memory: its frame register, which sbase starts as
+  ArrayRef array;
 };
 
 struct Line {
   enum K : uint8_t { Ins, Label, Directive, Comment } k = Ins;
   std::string text;
   Loc loc;
+  std::string array;  // an instruction's .array directive, when it reaches an array by a variable index
 };
 
 struct LoopCtx {
@@ -341,13 +357,13 @@ class Gen {
 
   // ======================================================================== emission
   void ins(const std::string& text) {
-    lines_.push_back({Line::Ins, text, loc_});
+    lines_.push_back({Line::Ins, text, loc_, {}});
     unpin_all();
     if (text == "ret" || text == "halt" || text.compare(0, 2, "b ") == 0) reachable_ = false;
   }
-  void raw(const std::string& text) { lines_.push_back({Line::Ins, text, loc_}); }
+  void raw(const std::string& text) { lines_.push_back({Line::Ins, text, loc_, {}}); }
   void label(const std::string& l) {
-    lines_.push_back({Line::Label, l, loc_});
+    lines_.push_back({Line::Label, l, loc_, {}});
     reachable_ = true;
   }
   std::string new_label() { return "__L" + std::to_string(++labels_); }
@@ -666,13 +682,15 @@ class Gen {
         LV lv;
         lv.type = e->type;
         lv.plural = e->sym->plural;
+        lv.path = e->sym->name;
         Storage& st = storage_of(e->sym);
         if (st.k == Storage::Reg) {
           lv.k = LV::Reg;
           lv.reg = st.reg;
         } else if (st.k == Storage::Frame) {
           lv.k = LV::Mem;
-          lv.sbase = fixed(RC::S, st.plural ? kPsp : kSsp, DataType::U32);
+          lv.frame_reg = st.plural ? kPsp : kSsp;
+          lv.sbase = fixed(RC::S, lv.frame_reg, DataType::U32);
           lv.off = st.off;
         } else {
           lv.k = LV::Mem;
@@ -686,8 +704,12 @@ class Gen {
         uint32_t size = e->type->size();
         Expr* ix = e->b.get();
         if (use_const(ix)) {
-          lv.off += fold::as_int64(ix->value, ix->type->storage()) * int64_t(size);
+          int64_t i = fold::as_int64(ix->value, ix->type->storage());
+          lv.off += i * int64_t(size);
+          lv.path += "[" + std::to_string(i) + "]";
         } else {
+          note_variable_index(lv, size, e->a->type->count);
+          lv.path += "[]";
           V iv = eval(ix);
           if (iv.is_imm()) iv = in_reg(iv, RC::S);
           V scaled = scale_index(iv, size);
@@ -701,11 +723,38 @@ class Gen {
         LV lv = lvalue(e->a.get());
         if (lv.k != LV::Mem) throw Internal("a member of a value that is not in memory");
         lv.off += e->field->offset;
+        lv.path += "." + e->name;
         lv.type = e->type;
         return lv;
       }
       default: throw Internal("not an lvalue");
     }
+  }
+
+  // lv, an array of `count` elements of `size` bytes, gets a variable index: the first names the
+  // array; a further one counts the outer array in these smaller elements, when they divide it.
+  static void note_variable_index(LV& lv, uint32_t size, uint32_t count) {
+    ArrayRef& a = lv.array;
+    if (!a.elem) {
+      a = ArrayRef{lv.path, lv.label, lv.frame_reg, lv.off, size, count};
+      return;
+    }
+    uint64_t bytes = uint64_t(a.elem) * a.count;
+    if (size && bytes % size == 0) {
+      a.elem = size;
+      a.count = uint32_t(bytes / size);
+    }
+  }
+
+  // The instruction just emitted reaches lv's array through a variable index: its .array.
+  void mark_array(const LV& lv) {
+    const ArrayRef& a = lv.array;
+    if (!a.elem || lines_.empty()) return;
+    std::string base = a.frame_reg >= 0 ? rn(RC::S, a.frame_reg) : a.label;
+    if (base.empty()) base = std::to_string(a.off);
+    else if (a.off > 0) base += " + " + std::to_string(a.off);
+    else if (a.off < 0) base += " - " + std::to_string(-a.off);
+    lines_.back().array = ".array " + quote(a.name) + ", [" + base + "], " + std::to_string(a.elem) + ", " + std::to_string(a.count);
   }
 
   std::string addr(LV& lv) {
@@ -729,6 +778,7 @@ class Gen {
     V d = dest(hint, rc, dt);
     if (!lv.plural) ins("sld." + tn(dt) + " " + R(d) + ", " + a);
     else ins(std::string(lv.pidx.k == V::Reg ? "pldx." : "pld.") + tn(dt) + " " + R(d) + ", " + a);
+    mark_array(lv);
     return d;
   }
 
@@ -745,6 +795,7 @@ class Gen {
     std::string rv = R(v);
     if (!lv.plural) ins("sst." + tn(dt) + " " + rv + ", " + a);
     else ins(std::string(lv.pidx.k == V::Reg ? "pstx." : "pst.") + tn(dt) + " " + rv + ", " + a);
+    mark_array(lv);
   }
 
   // ======================================================================== expressions
@@ -1501,6 +1552,7 @@ class Gen {
         release(lv);
         V d = dest(hint, RC::P, dt);
         ins("rfetch." + tn(dt) + " " + R(d) + ", " + rp + ", " + a);
+        mark_array(lv);
         return d;
       }
       case Net::Proc: {
@@ -1519,6 +1571,7 @@ class Gen {
         release(lv);
         V d = dest(hint, RC::S, dt);
         ins("sldp." + tn(dt) + " " + R(d) + ", " + rp + ", " + a);
+        mark_array(lv);
         return d;
       }
       default: throw Internal("xnetc is a send form");
@@ -1570,6 +1623,7 @@ class Gen {
         LV lv = lvalue(c->a.get());
         std::string rp = R(pe), rv = R(v), a = addr(lv);
         ins("rsend." + tn(dt) + " " + rp + ", " + rv + ", " + a);
+        mark_array(lv);
         release(pe);
         release(lv);
         return v;
@@ -1585,6 +1639,7 @@ class Gen {
           if (v.is_imm()) v = in_reg(v, RC::S);
           std::string rp = R(pe), rv = R(v), a = addr(lv);
           ins("sstp." + tn(dt) + " " + rv + ", " + rp + ", " + a);
+          mark_array(lv);
         }
         release(pe);
         release(lv);
@@ -1991,7 +2046,7 @@ class Gen {
     }
 
     std::vector<Line> all;
-    all.push_back({Line::Label, f.sym->label, f.loc});
+    all.push_back({Line::Label, f.sym->label, f.loc, {}});
     for (auto* part : {&save, &body, &epilogue, &restore})
       for (Line& l : *part) all.push_back(std::move(l));
     for (Line& l : all) {
@@ -2075,6 +2130,7 @@ class Gen {
         o += "        .loc " + quote(src_.path()) + ", " + std::to_string(l.loc.line) + ", " + std::to_string(l.loc.col) + "\n";
         last = l.loc;
       }
+      if (!l.array.empty()) o += "        " + l.array + "\n";
       o += "        " + l.text + "\n";
     }
     return o;

@@ -74,3 +74,29 @@ TEST(Listing, TheScanExampleListsOnTheMp1) {
   EXPECT_NE(l.find("rsend.i32"), std::string::npos);
   EXPECT_NE(l.find("|   plural int rank = scanAdd(one) - 1;"), std::string::npos);
 }
+
+// An access by a variable index is preceded by the array it reaches (the bounds check's debug
+// information), and the listing, assembled, keeps it.
+TEST(Listing, EachAccessByAVariableIndexNamesItsArray) {
+  const std::string src =
+      "plural int buf[4];\n"
+      "void main() {\n"
+      "  plural int i = iproc % 4;\n"
+      "  int loc[3];\n"
+      "  int k = 2;\n"
+      "  buf[i] = loc[k];\n"
+      "}\n";
+  for (int level : {0, 2}) {
+    std::string l = listing_of(src, "mp1-1k", level);
+    EXPECT_NE(l.find(".array \"buf\", [buf], 4, 4\n        pstx.i32"), std::string::npos) << l;
+    EXPECT_NE(l.find(".array \"loc\", [s2], 4, 3\n        sld.i32"), std::string::npos) << l;
+    Diagnostics d;
+    isa::Program p = isa::assemble(SourceFile("listing.s", l), {}, d);
+    ASSERT_FALSE(d.has_errors()) << d.format();
+    ASSERT_EQ(p.arrays.size(), 2u);
+    EXPECT_EQ(p.arrays[0].name, "loc");
+    EXPECT_EQ(p.arrays[0].section, isa::Section::Data);
+    EXPECT_EQ(p.arrays[1].name, "buf");
+    EXPECT_EQ(p.arrays[1].section, isa::Section::PData);
+  }
+}
