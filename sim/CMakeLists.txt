@@ -7,7 +7,7 @@ add_library(mpsim_core STATIC
   timing/machine_model.cpp timing/cost_model.cpp timing/dpu_timing.cpp
   pe/pe_array.cpp
   net/xnet.cpp net/router.cpp
-  acu/acu.cpp
+  acu/acu.cpp acu/bounds_check.cpp
   stats/stats.cpp stats/trace.cpp)
 target_link_libraries(mpsim_core PUBLIC mpsim_isa mpsim_net PkgConfig::TOMLPP nlohmann_json::nlohmann_json ZLIB::ZLIB)
 target_compile_definitions(mpsim_core PRIVATE MPSIM_DEFAULT_MODELS_DIR="${MPSIM_SOURCE_DIR}/models")

@@ -146,6 +146,8 @@ AcuStep AcuCore::step() {
   if (halted_) return {0, true};
   // A fault leaves the PE state as the instructions before it made it, fused or not.
   try {
+    if (bounds_)
+      if (const isa::ArrayAccess* a = bounds_->at(pc_)) check_bounds(*a);
     return execute(prog_.code[pc_]);
   } catch (const PeFault& f) {
     flush_pending();

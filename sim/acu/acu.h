@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "isa/program.h"
+#include "sim/acu/bounds_check.h"
 #include "sim/net/router.h"
 #include "sim/net/xnet.h"
 #include "sim/pe/pe_array.h"
@@ -72,6 +73,10 @@ class AcuCore {
   bool fusion() const { return fuse_; }
   // Runs the waiting batch: the PE state is then what the instructions issued so far made it.
   void flush_pending();
+  // --check-bounds (off unless turned on): before each instruction the program's arrays name,
+  // the address it uses is checked against the array (ArrayBoundsCheck). No cycle, no state.
+  void set_bounds_check(bool on);
+  bool bounds_check() const { return bounds_ != nullptr; }
   // Host time per phase counts from here (the front end's loading before it is not the run's).
   void start_host_clock() { phase_host_start_ = std::chrono::steady_clock::now(); }
 
@@ -92,6 +97,7 @@ class AcuCore {
 
   IssueTiming time_instruction(uint32_t pc, uint64_t dynamic_value);
   void issue_plural(const isa::Instr& in);
+  void check_bounds(const isa::ArrayAccess& a);  // the instruction at pc_ (bounds_check.cpp)
 
   const MachineModel& m_;
   const isa::Program& prog_;
@@ -104,6 +110,7 @@ class AcuCore {
   std::vector<uint32_t> sregs_;
   std::vector<uint8_t> mem_;
   std::vector<uint32_t> call_stack_;
+  std::unique_ptr<ArrayBoundsCheck> bounds_;  // null: not checking
   uint32_t pc_ = 0;
   bool halted_ = false;
   uint64_t now_ = 0, timer_start_ = 0, timer_read_ = 0;

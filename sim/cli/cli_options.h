@@ -60,6 +60,10 @@ inline void add_kernel_options(boost::program_options::options_description& desc
        "(a third of the host time of 0 on a singular loop)")
       ("max-instructions", boost::program_options::value<std::string>()->default_value(std::to_string(kDefaultMaxInstructions)),
        "stop with an error after this many instructions (0: no limit)")
+      ("check-bounds", boost::program_options::value<std::string>(),
+       "yes or no: stop at the first array index out of range (a variable index into a plural or singular array, "
+       "router[] and proc[] included), naming the MPL line, the array, the index and the PE. The simulator's check, "
+       "not the machine's: no cycle, the same stats. Default: yes when the MPL program is compiled at -O0, no otherwise")
       ("progress", boost::program_options::value<std::string>()->default_value("auto"),
        "a progress line on stderr: auto (on a terminal, for runs over two seconds), always, or never");
 }
@@ -70,6 +74,14 @@ inline ProgressMode progress_option(const boost::program_options::variables_map&
   if (!parse_progress_mode(text, &mode))
     throw UserError("mpsim " + command + ": error: --progress must be auto, always or never, not '" + text + "'");
   return mode;
+}
+
+// --check-bounds yes|no; without it, on for a debug build (MPL compiled at -O0), as MPL's were.
+inline bool check_bounds_option(const boost::program_options::variables_map& vm, const std::string& command, bool debug_build) {
+  if (!vm.count("check-bounds")) return debug_build;
+  const std::string text = vm["check-bounds"].as<std::string>();
+  if (text != "yes" && text != "no") throw UserError("mpsim " + command + ": error: --check-bounds must be yes or no, not '" + text + "'");
+  return text == "yes";
 }
 
 // A count option (--quantum, --max-instructions): digits only, 0 to 2^64 - 1.

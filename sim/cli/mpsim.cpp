@@ -63,8 +63,8 @@ SourceKind source_kind(const std::string& path) {
                   "; .m and .mpl are MPL, .s is assembly)");
 }
 
-// A program image, assembly or MPL (compiled on the fly at `opt_level`).
-isa::Program load_program(const std::string& path, const MachineModel* m, int opt_level = 1) {
+// A program image, assembly or MPL (compiled on the fly at `opt_level`; *compiled_mpl says which).
+isa::Program load_program(const std::string& path, const MachineModel* m, int opt_level = 1, bool* compiled_mpl = nullptr) {
   if (isa::is_program_file(path)) return isa::read_program_file(path);
   SourceFile src = SourceFile::read(path);  // first: a missing file is better named as missing
   SourceKind kind = source_kind(path);
@@ -75,6 +75,7 @@ isa::Program load_program(const std::string& path, const MachineModel* m, int op
     Diagnostics d;
     isa::Program p = mplc::compile_program(src, opt, d);
     if (d.has_errors()) throw UserError(d.format());
+    if (compiled_mpl) *compiled_mpl = true;
     return p;
 #else
     throw UserError(path + ": error: this mpsim was built without the MPL compiler");
@@ -157,7 +158,9 @@ int cmd_run(int argc, char** argv) {
   std::string prog_path = vm["program"].as<std::string>();
   int opt_level = vm["opt"].as<int>();
   if (opt_level < 0 || opt_level > 2) throw UserError("mpsim run: error: -O takes 0, 1 or 2");
-  isa::Program prog = load_program(prog_path, &model, opt_level);
+  bool compiled_mpl = false;
+  isa::Program prog = load_program(prog_path, &model, opt_level, &compiled_mpl);
+  opt.check_bounds = cli::check_bounds_option(vm, "run", compiled_mpl && opt_level == 0);
 
   // Made before the session, which writes the program's output through its guard.
   std::unique_ptr<cli::ProgressLine> progress = cli::ProgressLine::on_stderr(progress_mode);

@@ -55,6 +55,7 @@ Session::Session(MachineModel model, isa::Program program, RunOptions options)
     plain_acu_ = std::make_unique<AcuCore>(model_, program_, *units_, options_.fidelity, stats_, *options_.console, trace_.get());
   }
   acu().set_fusion(options_.fuse);
+  acu().set_bounds_check(options_.check_bounds);
   if (!options_.heatmap_path.empty()) {
     acu().on_router_op = [this](uint64_t index, const RouterOpRecord& r) {
       bool pick = options_.heatmap_op >= 0 ? index == uint64_t(options_.heatmap_op) : (!heat_found_ || r.net.cycles > heat_cycles_);

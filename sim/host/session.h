@@ -37,6 +37,9 @@ struct RunOptions {
   int64_t heatmap_op = -1;
   HeatmapQuantity heatmap_of = HeatmapQuantity::SourceLoad;
   uint64_t max_instructions = 0;  // 0: no limit
+  // --check-bounds: array indices checked against the program's arrays (AcuCore::set_bounds_check);
+  // the cycles and stats are the same either way.
+  bool check_bounds = false;
   uint64_t quantum_cycles = 0;    // SystemC: wait every this many cycles (0: every instruction)
   // Fused execution of plural code (AcuCore::set_fusion). Results are identical either way;
   // off, each plural instruction sweeps all PEs before the next starts.

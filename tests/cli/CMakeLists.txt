@@ -116,6 +116,24 @@ cli_test(hostile.endless 1 "endless.mpl:3:|||reached its limit of 100000 instruc
 cli_test(hostile.endless_plain 1 "endless.mpl:3:|||reached its limit of 100000 instructions" ${MPSIM} run ${H}/endless.mpl --max-instructions 100000 --plain)
 cli_test(hostile.default_limit 0 "--max-instructions arg (=100000000)" ${MPSIM} run --help)
 cli_test(hostile.render_limit 1 "reached its limit of 1000 instructions" ${MPSIM} render --machine mp1-1k --volume phantom:sphere:16 --max-instructions 1000)
+# --check-bounds: every PE writes buf[iproc], 1024 indices into 4 elements. On by default for MPL
+# compiled at -O0, off at -O1 and -O2 and for programs compiled elsewhere; either way on request.
+file(WRITE ${H}/oob.mpl "plural int buf[4];\nvoid main() {\n  plural int i = iproc;\n  buf[i] = 1;\n}\n")
+set(OOB "oob.mpl:4:3: error: index 4 out of range of plural array 'buf' (4 elements) on PE 4 (ixproc 4, iyproc 0)")
+cli_test(bounds.default_on_at_O0 1 "${OOB}" ${MPSIM} run ${H}/oob.mpl --machine mp1-1k -O0)
+cli_test(bounds.default_on_at_O0_plain 1 "${OOB}" ${MPSIM} run ${H}/oob.mpl --machine mp1-1k -O0 --plain)
+cli_test(bounds.default_off_at_O1 0 "simulated time" ${MPSIM} run ${H}/oob.mpl --machine mp1-1k)
+cli_test(bounds.default_off_at_O2 0 "simulated time" ${MPSIM} run ${H}/oob.mpl --machine mp1-1k -O2)
+cli_test(bounds.off_at_O0 0 "simulated time" ${MPSIM} run ${H}/oob.mpl --machine mp1-1k -O0 --check-bounds no)
+cli_test(bounds.on_at_O2 1 "${OOB}" ${MPSIM} run ${H}/oob.mpl --machine mp1-1k -O2 --check-bounds yes)
+cli_test(bounds.on_unfused 1 "${OOB}" ${MPSIM} run ${H}/oob.mpl --machine mp1-1k -O2 --check-bounds yes --no-fuse)
+# The arrays travel in assembly and in program images; those are checked on request only.
+cli_test(bounds.assembly_and_image 0 "off by default|||${OOB}|||image: ${H}/${OOB}"
+         sh -c "${MPLC} ${H}/oob.mpl -O0 --machine mp1-1k -o ${H}/oob.s && ${MPSIM} run ${H}/oob.s --machine mp1-1k -q && echo off by default && ! ${MPSIM} run ${H}/oob.s --machine mp1-1k --check-bounds yes && ${MPSIM} asm ${H}/oob.s -o ${H}/oob.img && printf 'image: ' && ! ${MPSIM} run ${H}/oob.img --machine mp1-1k --check-bounds yes")
+cli_test(bounds.bad_value 1 "mpsim run: error: --check-bounds must be yes or no, not 'maybe'" ${MPSIM} run ${H}/oob.mpl --check-bounds maybe)
+cli_test(bounds.render_bad_value 1 "mpsim render: error: --check-bounds must be yes or no, not 'on'" ${MPSIM} render --machine mp1-1k --volume phantom:sphere:16 --check-bounds on)
+cli_test(bounds.render_general_build 0 "golden model: equal" ${MPSIM} render --machine mp1-1k --volume phantom:sphere:16 --build general)
+cli_test(bounds.help 0 "--check-bounds arg|||yes or no: stop at the first array index" ${MPSIM} run --help)
 # Outputs: refused before the run when they cannot be written, complete or absent after it.
 cli_test(hostile.stats_full 1 "/dev/full: error: write failed" ${MPSIM} run ${EX}/reduce.s --stats /dev/full)
 cli_test(hostile.trace_full 1 "/dev/full: error: write failed" ${MPSIM} run ${EX}/reduce.s --trace /dev/full)

@@ -66,9 +66,13 @@ struct MplRun {
   uint32_t ny() const { return dpu->pe().ny(); }
 };
 
-inline MplRun run_program(isa::Program p, const std::string& machine, Fidelity f = Fidelity::Analytic) {
+// check_bounds: --check-bounds (AcuCore::set_bounds_check); fuse: fused plural execution.
+inline MplRun run_program(isa::Program p, const std::string& machine, Fidelity f = Fidelity::Analytic, bool check_bounds = false,
+                          bool fuse = true) {
   MplRun r;
   r.dpu = std::make_unique<TestDpu>(model(machine), std::move(p), f);
+  r.dpu->acu.set_bounds_check(check_bounds);
+  r.dpu->acu.set_fusion(fuse);
   try {
     r.dpu->run();
   } catch (const UserError& e) {
@@ -80,8 +84,8 @@ inline MplRun run_program(isa::Program p, const std::string& machine, Fidelity f
 }
 
 inline MplRun run_mpl(const std::string& src, int level = 1, const std::string& machine = "mp1-1k",
-                      const isa::AsmTarget* target = nullptr, Fidelity f = Fidelity::Analytic) {
-  return run_program(compile_mpl(src, level, model(machine), target), machine, f);
+                      const isa::AsmTarget* target = nullptr, Fidelity f = Fidelity::Analytic, bool check_bounds = false) {
+  return run_program(compile_mpl(src, level, model(machine), target), machine, f, check_bounds);
 }
 
 // Simulated times in a program's output depend on the cost model, not on the compiler.

@@ -172,3 +172,21 @@ TEST(RandomPrograms, SameOutputAtEveryLevelAndOnAStarvedTarget) {
     if (::testing::Test::HasFailure()) break;  // one failing program is enough to read
   }
 }
+
+// The generator indexes its arrays in range (`& 7`, `% nproc`): with --check-bounds on, the same
+// programs run to the same output in the same cycles, at the level that checks by default and
+// at the optimised one.
+TEST(RandomPrograms, InRangeIndicesNeverTripTheBoundsCheck) {
+  for (uint32_t seed = 1; seed <= programs(); ++seed) {
+    std::string src = Generator(seed).program();
+    SCOPED_TRACE("seed " + std::to_string(seed) + ":\n" + src);
+    for (int level : {0, 2}) {
+      MplRun plain = run_mpl(src, level);
+      MplRun checked = run_mpl(src, level, "mp1-1k", nullptr, Fidelity::Analytic, /*check_bounds=*/true);
+      EXPECT_EQ(checked.fault, "") << "-O" << level;
+      EXPECT_EQ(checked.console, plain.console) << "-O" << level;
+      EXPECT_EQ(checked.cycles, plain.cycles) << "-O" << level;
+    }
+    if (::testing::Test::HasFailure()) break;
+  }
+}
