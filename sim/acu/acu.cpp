@@ -483,4 +483,10 @@ std::string instruction_limit_message(const isa::Program& prog, uint32_t pc, uin
          "): an endless loop? (--max-instructions N raises the limit, 0 removes it)";
 }
 
+std::string cycle_limit_message(const isa::Program& prog, uint32_t pc, uint64_t cycles, uint64_t limit) {
+  return prog.where(pc) + ": error: the run reached its limit of " + std::to_string(limit) + " cycles without halting (" +
+         std::to_string(cycles) + " cycles, here at pc " + std::to_string(pc) +
+         "): an endless loop? (--max-cycles N raises the limit, 0 removes it)";
+}
+
 }  // namespace mpsim

@@ -151,5 +151,7 @@ class AcuCore {
 
 // The error of a run stopped by its instruction limit, naming where the program was.
 std::string instruction_limit_message(const isa::Program& prog, uint32_t pc, uint64_t limit);
+// The same for its cycle limit (--max-cycles): where, after how many cycles.
+std::string cycle_limit_message(const isa::Program& prog, uint32_t pc, uint64_t cycles, uint64_t limit);
 
 }  // namespace mpsim

@@ -24,6 +24,13 @@ namespace mpsim::cli {
 // machine unoptimised, executes 22.8 million instructions).
 constexpr uint64_t kDefaultMaxInstructions = 100'000'000;
 
+// A default cycle limit for runs whose instructions are long (router operations, proc[] loops)
+// and so reach few instructions in much simulated time: 10^10 cycles, 800 s of the machine at
+// 12.5 MHz, eight times the longest paper frame (256^3 on the 1K machine unoptimised, 1.22e9
+// cycles in reports/data/model_figures.json), and ten thousand times the longest example
+// (reduce: 62 ms, under 10^6 cycles, on the 16K machine).
+constexpr uint64_t kDefaultMaxCycles = 10'000'000'000;
+
 // The SystemC kernel's temporal decoupling, in cycles. The cycles and the stats are the same for
 // any quantum (tests/cli/same_stats.sh); only the host time differs. Measured on this project's
 // runs: a quantum of 1000 takes a third of the host time of 0 on a singular loop (a million
@@ -60,6 +67,8 @@ inline void add_kernel_options(boost::program_options::options_description& desc
        "(a third of the host time of 0 on a singular loop)")
       ("max-instructions", boost::program_options::value<std::string>()->default_value(std::to_string(kDefaultMaxInstructions)),
        "stop with an error after this many instructions (0: no limit)")
+      ("max-cycles", boost::program_options::value<std::string>()->default_value(std::to_string(kDefaultMaxCycles)),
+       "stop with an error once the run passes this many simulated cycles (0: no limit)")
       ("check-bounds", boost::program_options::value<std::string>(),
        "yes or no: stop at the first array index out of range (a variable index into a plural or singular array, "
        "router[] and proc[] included), naming the MPL line, the array, the index and the PE. The simulator's check, "
@@ -84,7 +93,7 @@ inline bool check_bounds_option(const boost::program_options::variables_map& vm,
   return text == "yes";
 }
 
-// A count option (--quantum, --max-instructions): digits only, 0 to 2^64 - 1.
+// A count option (--quantum, --max-instructions, --max-cycles): digits only, 0 to 2^64 - 1.
 inline uint64_t count_option(const boost::program_options::variables_map& vm, const char* name) {
   const std::string text = vm[name].as<std::string>();
   bool digits = !text.empty();

@@ -140,6 +140,7 @@ int cmd_run(int argc, char** argv) {
   if (vm.count("trace")) opt.trace_path = vm["trace"].as<std::string>();
   if (vm.count("vcd")) opt.vcd_path = vm["vcd"].as<std::string>();
   opt.max_instructions = cli::count_option(vm, "max-instructions");
+  opt.max_cycles = cli::count_option(vm, "max-cycles");
   opt.quantum_cycles = cli::count_option(vm, "quantum");
   cli::ProgressMode progress_mode = cli::progress_option(vm, "run");
   if (vm.count("heatmap")) {

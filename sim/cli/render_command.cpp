@@ -144,6 +144,7 @@ int cmd_render(int argc, char** argv) {
   req.run.fuse = !vm.count("no-fuse");
   req.run.quantum_cycles = cli::count_option(vm, "quantum");
   req.run.max_instructions = cli::count_option(vm, "max-instructions");
+  req.run.max_cycles = cli::count_option(vm, "max-cycles");
   req.run.check_bounds = cli::check_bounds_option(vm, "render", /*debug_build=*/!req.optimised);
   cli::ProgressMode progress_mode = cli::progress_option(vm, "render");
   // Every output is checked before the render, so that a long run does not end in a lost file.

@@ -47,6 +47,7 @@ Session::Session(MachineModel model, isa::Program program, RunOptions options)
     systemc_used = true;
     machine_ = std::make_unique<Machine>("dpu", model_, program_, *cores_, options_.fidelity, stats_, *options_.console, trace_.get());
     machine_->acu.max_instructions = options_.max_instructions;
+    machine_->acu.max_cycles = options_.max_cycles;
     machine_->acu.quantum_cycles = options_.quantum_cycles;
     if (options_.on_progress) machine_->acu.on_progress = [this](uint64_t n) { report_progress(n); };
   } else {
@@ -126,6 +127,10 @@ void Session::run() {
       if (options_.max_instructions && executed >= options_.max_instructions && !plain_acu_->halted()) {
         plain_acu_->flush_pending();  // the state the issued instructions made, as the SystemC run leaves it
         throw UserError(instruction_limit_message(program_, plain_acu_->pc(), options_.max_instructions));
+      }
+      if (options_.max_cycles && plain_acu_->now() > options_.max_cycles && !plain_acu_->halted()) {
+        plain_acu_->flush_pending();
+        throw UserError(cycle_limit_message(program_, plain_acu_->pc(), plain_acu_->now(), options_.max_cycles));
       }
       if (options_.on_progress && executed % kProgressStride == 0) report_progress(executed);
     }

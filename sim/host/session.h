@@ -37,6 +37,7 @@ struct RunOptions {
   int64_t heatmap_op = -1;
   HeatmapQuantity heatmap_of = HeatmapQuantity::SourceLoad;
   uint64_t max_instructions = 0;  // 0: no limit
+  uint64_t max_cycles = 0;        // stop once the simulated cycles pass this (0: no limit)
   // --check-bounds: array indices checked against the program's arrays (AcuCore::set_bounds_check);
   // the cycles and stats are the same either way.
   bool check_bounds = false;

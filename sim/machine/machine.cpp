@@ -117,6 +117,8 @@ void Acu::run() {
       ++executed;
       if (max_instructions && executed >= max_instructions && !st.halted)
         throw UserError(instruction_limit_message(prog_, core_->pc(), max_instructions));
+      if (max_cycles && core_->now() > max_cycles && !st.halted)
+        throw UserError(cycle_limit_message(prog_, core_->pc(), core_->now(), max_cycles));
       if (on_progress && executed % kProgressStride == 0) on_progress(executed);
     }
     sync_to(core_->now());

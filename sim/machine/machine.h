@@ -123,6 +123,7 @@ class Acu : public sc_core::sc_module, public DpuUnits, public UnitSchedule {
     timelines_[size_t(Unit::Router)] = router;
   }
   uint64_t max_instructions = 0;
+  uint64_t max_cycles = 0;  // 0: no limit
   // Temporal decoupling (as TLM's quantum keeper): the thread waits once it has run this many
   // cycles ahead of SystemC time, instead of after every instruction. 0: one event per
   // instruction. The total time is the same; only the events are coarser.

@@ -116,6 +116,15 @@ cli_test(hostile.endless 1 "endless.mpl:3:|||reached its limit of 100000 instruc
 cli_test(hostile.endless_plain 1 "endless.mpl:3:|||reached its limit of 100000 instructions" ${MPSIM} run ${H}/endless.mpl --max-instructions 100000 --plain)
 cli_test(hostile.default_limit 0 "--max-instructions arg (=100000000)" ${MPSIM} run --help)
 cli_test(hostile.render_limit 1 "reached its limit of 1000 instructions" ${MPSIM} render --machine mp1-1k --volume phantom:sphere:16 --max-instructions 1000)
+# The cycle limit, for runs of few but long instructions; the examples and frames above run at
+# its default, and it is the same in both kernels.
+cli_test(hostile.endless_cycles 1 "endless.mpl:3:|||error: the run reached its limit of 100000 cycles without halting (100"
+         ${MPSIM} run ${H}/endless.mpl --max-cycles 100000 --max-instructions 0)
+cli_test(hostile.endless_cycles_plain 1 "endless.mpl:3:|||error: the run reached its limit of 100000 cycles without halting (100"
+         ${MPSIM} run ${H}/endless.mpl --max-cycles 100000 --max-instructions 0 --plain)
+cli_test(hostile.default_cycle_limit 0 "--max-cycles arg (=10000000000)" ${MPSIM} run --help)
+cli_test(hostile.render_cycle_limit 1 "reached its limit of 1000 cycles" ${MPSIM} render --machine mp1-1k --volume phantom:sphere:16 --max-cycles 1000)
+cli_test(hostile.max_cycles_negative 1 "--max-cycles: error: expected a count" ${MPSIM} run ${EX}/reduce.s --max-cycles -1)
 # --check-bounds: every PE writes buf[iproc], 1024 indices into 4 elements. On by default for MPL
 # compiled at -O0, off at -O1 and -O2 and for programs compiled elsewhere; either way on request.
 file(WRITE ${H}/oob.mpl "plural int buf[4];\nvoid main() {\n  plural int i = iproc;\n  buf[i] = 1;\n}\n")
