@@ -2,7 +2,7 @@
 # in-process on small machines against host computations and golden outputs; errors are
 # checked for message, position and exit status; the fuzzer's seed corpus is replayed.
 add_executable(mpsim_mplc_tests
-  language_test.cpp communication_test.cpp errors_test.cpp examples_test.cpp listing_test.cpp bounds_test.cpp
+  language_test.cpp communication_test.cpp errors_test.cpp examples_test.cpp listing_test.cpp bounds_test.cpp stack_overflow_test.cpp
   random_programs_test.cpp)
 target_link_libraries(mpsim_mplc_tests PRIVATE mpsim_mplc mpsim_core GTest::gtest_main)
 target_compile_definitions(mpsim_mplc_tests PRIVATE
