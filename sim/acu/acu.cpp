@@ -146,6 +146,8 @@ AcuStep AcuCore::step() {
   if (halted_) return {0, true};
   // A fault leaves the PE state as the instructions before it made it, fused or not.
   try {
+    if (bounds_)
+      if (const isa::ArrayAccess* a = bounds_->at(pc_)) check_bounds(*a);
     return execute(prog_.code[pc_]);
   } catch (const PeFault& f) {
     flush_pending();
@@ -480,6 +482,12 @@ std::string instruction_limit_message(const isa::Program& prog, uint32_t pc, uin
   return prog.where(pc) + ": error: the run reached its limit of " + std::to_string(limit) +
          " instructions without halting, here (pc " + std::to_string(pc) +
          "): an endless loop? (--max-instructions N raises the limit, 0 removes it)";
+}
+
+std::string cycle_limit_message(const isa::Program& prog, uint32_t pc, uint64_t cycles, uint64_t limit) {
+  return prog.where(pc) + ": error: the run reached its limit of " + std::to_string(limit) + " cycles without halting (" +
+         std::to_string(cycles) + " cycles, here at pc " + std::to_string(pc) +
+         "): an endless loop? (--max-cycles N raises the limit, 0 removes it)";
 }
 
 }  // namespace mpsim

@@ -63,9 +63,9 @@ SourceKind source_kind(const std::string& path) {
                   "; .m and .mpl are MPL, .s is assembly)");
 }
 
-// A program image, assembly or MPL (compiled on the fly at `opt_level`).
+// A program image, assembly or MPL (compiled on the fly at `opt_level`; *compiled_mpl says which).
 isa::Program load_program(const std::string& path, const MachineModel* m, int opt_level = 1,
-                          const mplc::PreprocessOptions& pp = {}) {
+                          const mplc::PreprocessOptions& pp = {}, bool* compiled_mpl = nullptr) {
   if (isa::is_program_file(path)) return isa::read_program_file(path);
   SourceFile src = SourceFile::read(path);  // first: a missing file is better named as missing
   SourceKind kind = source_kind(path);
@@ -77,6 +77,7 @@ isa::Program load_program(const std::string& path, const MachineModel* m, int op
     Diagnostics d;
     isa::Program p = mplc::compile_program(src, opt, d);
     if (d.has_errors()) throw UserError(d.format());
+    if (compiled_mpl) *compiled_mpl = true;
     return p;
 #else
     throw UserError(path + ": error: this mpsim was built without the MPL compiler");
@@ -146,6 +147,7 @@ int cmd_run(int argc, char** argv) {
   if (vm.count("trace")) opt.trace_path = vm["trace"].as<std::string>();
   if (vm.count("vcd")) opt.vcd_path = vm["vcd"].as<std::string>();
   opt.max_instructions = cli::count_option(vm, "max-instructions");
+  opt.max_cycles = cli::count_option(vm, "max-cycles");
   opt.quantum_cycles = cli::count_option(vm, "quantum");
   cli::ProgressMode progress_mode = cli::progress_option(vm, "run");
   if (vm.count("heatmap")) {
@@ -168,7 +170,9 @@ int cmd_run(int argc, char** argv) {
   mplc::PreprocessOptions pp;
   for (auto [name, list] : {std::pair{"define", &pp.defines}, {"undefine", &pp.undefines}, {"include-dir", &pp.include_dirs}})
     if (vm.count(name)) *list = vm[name].as<std::vector<std::string>>();
-  isa::Program prog = load_program(prog_path, &model, opt_level, pp);
+  bool compiled_mpl = false;
+  isa::Program prog = load_program(prog_path, &model, opt_level, pp, &compiled_mpl);
+  opt.check_bounds = cli::check_bounds_option(vm, "run", compiled_mpl && opt_level == 0);
 
   // Made before the session, which writes the program's output through its guard.
   std::unique_ptr<cli::ProgressLine> progress = cli::ProgressLine::on_stderr(progress_mode);
