@@ -1,5 +1,8 @@
 #include "isa/program.h"
 
+#include <algorithm>
+#include <cstdio>
+
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -212,6 +215,36 @@ bool is_program_file(const std::string& path) {
   in.read(head, 8);
   // Any version: an image this mpsim cannot read is refused as one, not taken for a source file.
   return in && std::memcmp(head, kMagic, kMagicPrefix) == 0;
+}
+
+std::string describe_pe_memory(const Program& p, uint64_t memory_bytes, size_t max_rows) {
+  std::vector<std::pair<uint32_t, std::string>> labels;
+  for (const auto& [name, sym] : p.symbols) {
+    if (sym.section != Section::PData) continue;
+    if (name.size() > 4 && name.compare(name.size() - 4, 4, ".end") == 0) continue;
+    labels.push_back({sym.value, name});
+  }
+  std::sort(labels.begin(), labels.end());
+  struct Row {
+    uint64_t bytes;
+    std::string name;
+  };
+  std::vector<Row> rows;
+  for (size_t i = 0; i < labels.size(); ++i) {
+    uint64_t end = i + 1 < labels.size() ? labels[i + 1].first : p.pe_data.size();
+    rows.push_back({end - labels[i].first, labels[i].second});
+  }
+  std::stable_sort(rows.begin(), rows.end(), [](const Row& a, const Row& b) { return a.bytes > b.bytes; });
+  std::string out = "PE memory of the program: " + std::to_string(p.pe_data.size()) + " bytes per PE of " + std::to_string(memory_bytes) + "\n";
+  char line[256];
+  for (size_t i = 0; i < rows.size() && i < max_rows; ++i) {
+    if (!rows[i].bytes) continue;
+    std::snprintf(line, sizeof line, "  %-24s %10llu bytes %6.1f%%\n", rows[i].name.c_str(), static_cast<unsigned long long>(rows[i].bytes),
+                  memory_bytes ? 100.0 * double(rows[i].bytes) / double(memory_bytes) : 0.0);
+    out += line;
+  }
+  if (rows.size() > max_rows) out += "  ... " + std::to_string(rows.size() - max_rows) + " more\n";
+  return out;
 }
 
 }  // namespace mpsim::isa

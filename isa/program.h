@@ -69,6 +69,10 @@ struct Program {
 // proc[] accesses; Text for an instruction that makes no such access.
 Section memory_reached(Opcode op);
 
+// What a program keeps in each PE's memory: its plural data by label, largest first, each with its
+// bytes and share of `memory_bytes`, then the stack's start; "NAME.end" labels are left out.
+std::string describe_pe_memory(const Program& p, uint64_t memory_bytes, size_t max_rows = 64);
+
 void write_program_file(const Program& p, const std::string& path);
 Program read_program_file(const std::string& path);
 bool is_program_file(const std::string& path);

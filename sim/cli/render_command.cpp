@@ -73,6 +73,7 @@ int cmd_render(int argc, char** argv) {
       ("fidelity,f", po::value<std::string>()->default_value("cycle"), "functional, analytic or cycle")
       ("set", po::value<std::vector<std::string>>()->composing(), "override a model key (repeatable)")
       ("trace", po::value<std::string>(), "Chrome/Perfetto trace")
+      ("explain-memory", "list what each PE's memory holds, array by array, with its share of pe.memory_bytes (a volume that does not fit lists its largest arrays anyway)")
       ("profile", po::value<std::string>(), "write the frame's profile (JSON) here: per line of the renderer its executions, cycles, share, "
                                              "cycles by area and waits by cause; print its costliest lines")
       ("vcd", po::value<std::string>(), "ACU-level VCD");
@@ -158,6 +159,7 @@ int cmd_render(int argc, char** argv) {
       check_output_path("--dump-warped", vm["dump-warped"].as<std::string>() + part);
   if (vm.count("trace")) req.run.trace_path = vm["trace"].as<std::string>();
   req.run.profile = vm.count("profile") > 0;
+  req.explain_memory = vm.count("explain-memory") > 0;
   if (vm.count("vcd")) req.run.vcd_path = vm["vcd"].as<std::string>();
 
   // The line covers the simulated frame; the front end's work around it (compiling, loading,
@@ -173,6 +175,7 @@ int cmd_render(int argc, char** argv) {
   progress->finish("mpsim render: " + cli::run_progress_text("", j["cycles"].get<uint64_t>(), j["seconds"].get<double>(),
                                                              j["instructions"].get<uint64_t>(), progress->elapsed()));
   const auto& L = out.layout;
+  std::cout << out.memory_listing;
   std::cout << "rendered " << req.volume << " on " << j["machine"].get<std::string>() << " (" << L.px << " x " << L.py << " x " << L.pz
             << " subcubes of " << L.j << " x " << L.i << " x " << L.k << ", overlap " << L.ovl << "/" << L.ovh << ", mapping "
             << volren::to_string(req.mapping) << "), filter " << f << ", rotation " << vm["rotate"].as<std::string>() << "\n";

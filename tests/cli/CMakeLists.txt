@@ -74,7 +74,8 @@ cli_test(bad.image_module_foreign 1 "libm.so.6: not an mpsim image module" env M
 # The renderer and the filter study through the command line.
 cli_test(render.sphere 0 "golden model: equal|||router:" ${MPSIM} render --machine mp1-1k --volume phantom:sphere:32 --rotate 10,20,30 --image ${OUT}/sphere.png --stats ${OUT}/sphere.json)
 cli_test(render.bad_filter 1 "--filter must be foh, zoh or multipass" ${MPSIM} render --filter cubic)
-cli_test(render.does_not_fit 1 "does not fit mp1-1k: each PE needs" ${MPSIM} render --machine mp1-1k --volume bytes:128)
+cli_test(render.does_not_fit 1 "does not fit mp1-1k: each PE needs|||PE memory of the program: 51392 bytes per PE of 16384|||obj_a " ${MPSIM} render --machine mp1-1k --volume bytes:128)
+cli_test(render.explain_memory 0 "PE memory of the program: 4088 bytes per PE of 16384|||dens8 |||golden model: equal" ${MPSIM} render --machine mp1-1k --volume bytes:64 --arith fixed8 --explain-memory)
 cli_test(filter_error.small 0 "Table II|||Table III|||over the 18 published numbers" ${MPSIM} filter-error --machine mp1-1k --size 32 --first 15 --last 45 --step 30 --json ${OUT}/quality.json)
 
 # Hostile inputs: each is refused before the work starts, with a message naming what and where,

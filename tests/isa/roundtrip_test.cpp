@@ -139,3 +139,17 @@ TEST(RoundTrip, DamagedArrayRecordsAreRefused) {
   bad.arrays.push_back(p.arrays[0]);
   EXPECT_NE(refused(bad).find("instructions out of order"), std::string::npos);
 }
+
+TEST(PeMemory, TheListingGivesEachLabelItsBytesLargestFirst) {
+  Program p = assemble_or_throw(SourceFile("t.s", ".pdata\nsmall: .space 4\nbig: .space 40\nmid: .space 12\nmid.end:\n.text\nmain: halt\n"));
+  std::string text = describe_pe_memory(p, 100);
+  EXPECT_NE(text.find("PE memory of the program: 56 bytes per PE of 100"), std::string::npos) << text;
+  size_t big = text.find("big "), mid = text.find("mid "), small = text.find("small ");
+  ASSERT_NE(big, std::string::npos);
+  ASSERT_NE(mid, std::string::npos);
+  ASSERT_NE(small, std::string::npos);
+  EXPECT_LT(big, mid);
+  EXPECT_LT(mid, small);
+  EXPECT_NE(text.find("40 bytes   40.0%"), std::string::npos) << text;
+  EXPECT_EQ(text.find("mid.end"), std::string::npos);
+}

@@ -23,6 +23,7 @@ namespace mpsim::volren {
 namespace {
 
 constexpr int kMaxSteps = 16;       // room in the program for the permutation's steps
+constexpr size_t kMemoryRowsInRefusal = 8;  // the largest arrays a "does not fit" names
 constexpr int kRampPoints = 4;      // points per transfer-function ramp the program holds
 constexpr int kDensityRamp = 0, kGradientRamp = 4;  // where each ramp starts in ramp_x/ramp_y
 
@@ -513,7 +514,7 @@ RenderOutcome render_on_machine(const RenderRequest& req) {
                     std::to_string(prog.pe_data.size()) + " bytes (a " + std::to_string(L.j) + " x " + std::to_string(L.i) +
                     " x " + std::to_string(L.k) + " subcube, overlap " + std::to_string(ovl) + "/" + std::to_string(ovh) +
                     ") and has " + std::to_string(model.pe.memory_bytes) + (fits.empty() ? "; no machine of the catalogue holds it" : "; it fits " + fits) +
-                    " (or set pe.memory_bytes)");
+                    " (or set pe.memory_bytes)\n" + isa::describe_pe_memory(prog, model.pe.memory_bytes, kMemoryRowsInRefusal));
   }
 
   if (req.pps == RenderRequest::PpsSource::Golden && req.pps_in_frame)
@@ -535,9 +536,11 @@ RenderOutcome render_on_machine(const RenderRequest& req) {
       if (prog.pe_data.size() > model.pe.memory_bytes)
         throw UserError("mpsim render: error: " + req.volume + " does not fit " + model.name + " with its edge ring: each PE needs " +
                         std::to_string(prog.pe_data.size()) + " bytes (overlap " + std::to_string(ovl) + "/" + std::to_string(ovh) +
-                        ") and has " + std::to_string(model.pe.memory_bytes) + " (or --edge-ring no, or set pe.memory_bytes)");
+                        ") and has " + std::to_string(model.pe.memory_bytes) + " (or --edge-ring no, or set pe.memory_bytes)\n" +
+                        isa::describe_pe_memory(prog, model.pe.memory_bytes, kMemoryRowsInRefusal));
     }
   }
+  std::string memory_listing = req.explain_memory ? isa::describe_pe_memory(prog, model.pe.memory_bytes) : "";
   Session session(model, prog, req.run);
   Loader ld(session);
   load_inputs(ld, session, L, volume, view, steps, opt, shading);
@@ -554,6 +557,7 @@ RenderOutcome render_on_machine(const RenderRequest& req) {
   session.run();
 
   RenderOutcome out;
+  out.memory_listing = memory_listing;
   out.layout = L;
   out.frame_seconds = ld.get_f64("t_frame");
   out.warp_seconds = ld.get_f64("t_warp");

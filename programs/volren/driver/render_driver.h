@@ -49,6 +49,7 @@ struct RenderRequest {
   // samples at faces the data reaches. Off: only the volume's voxels, as the paper's program.
   bool edge_ring = true;
   bool check_golden = true;   // compare with the host golden model
+  bool explain_memory = false;  // list what each PE's memory holds, array by array
   RunOptions run;             // fidelity, trace, VCD, heat map, SystemC or plain, console
   // Programmatic use (the filter-error study): a volume and a view given in memory instead of
   // `volume` and the default view of `rotation`; and the data itself warped (no shading:
@@ -74,6 +75,7 @@ struct RenderOutcome {
   // With req.run.profile: the profile file's JSON (sim/stats/profile.h) and its costliest lines.
   nlohmann::json profile;
   std::string profile_summary;
+  std::string memory_listing;  // with req.explain_memory: isa::describe_pe_memory
 };
 
 // Throws UserError for anything the user gave that cannot be rendered (volume, options, a
