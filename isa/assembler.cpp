@@ -509,10 +509,10 @@ class Assembler {
       if (i == int(Cond::Count)) fail(head.col, "unknown condition '" + parts[k] + "' (eq, ne, lt, le, gt, ge)");
       in.sub = uint8_t(i); ++k;
     } else if (fmt.modifier == FormatInfo::ReduceMod) {
-      if (k >= parts.size()) fail(head.col, std::string(info.mnemonic) + " needs an operator: add, max, min, and or or, e.g. " + info.mnemonic + ".add.i32");
+      if (k >= parts.size()) fail(head.col, std::string(info.mnemonic) + " needs an operator (" + reduce_op_list() + "), e.g. " + info.mnemonic + ".add.i32");
       int i = 0;
       for (; i < int(ReduceOp::Count); ++i) if (parts[k] == reduce_op_name(ReduceOp(i))) break;
-      if (i == int(ReduceOp::Count)) fail(head.col, "unknown operator '" + parts[k] + "' (add, max, min, and, or)");
+      if (i == int(ReduceOp::Count)) fail(head.col, "unknown operator '" + parts[k] + "' (" + reduce_op_list() + ")");
       in.sub = uint8_t(i); ++k;
     }
     for (int n = 0; n < fmt.ntypes; ++n, ++k) {

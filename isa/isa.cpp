@@ -80,7 +80,8 @@ const char* const kCostClassNames[] = {
 static_assert(sizeof(kCostClassNames) / sizeof(kCostClassNames[0]) == kNumCostClasses, "");
 
 const char* const kCondNames[] = {"eq", "ne", "lt", "le", "gt", "ge"};
-const char* const kReduceNames[] = {"add", "max", "min", "and", "or"};
+const char* const kReduceNames[] = {"add", "max", "min", "and", "or", "xor", "mul"};
+static_assert(sizeof(kReduceNames) / sizeof(kReduceNames[0]) == static_cast<size_t>(ReduceOp::Count), "");
 const char* const kDirNames[] = {"n", "ne", "e", "se", "s", "sw", "w", "nw"};
 const int kDirDx[] = {0, 1, 1, 1, 0, -1, -1, -1};
 const int kDirDy[] = {-1, -1, 0, 1, 1, 1, 0, -1};
@@ -102,6 +103,12 @@ uint64_t field(uint64_t w, int shift, int bits) { return (w >> shift) & ((uint64
 std::string_view cost_class_name(CostClass c) { return kCostClassNames[static_cast<int>(c)]; }
 std::string_view cond_name(Cond c) { return kCondNames[static_cast<int>(c)]; }
 std::string_view reduce_op_name(ReduceOp r) { return kReduceNames[static_cast<int>(r)]; }
+bool reduce_op_is_bitwise(ReduceOp r) { return r == ReduceOp::And || r == ReduceOp::Or || r == ReduceOp::Xor; }
+std::string reduce_op_list() {
+  std::string s;
+  for (int i = 0; i < static_cast<int>(ReduceOp::Count); ++i) s += (i ? ", " : "") + std::string(kReduceNames[i]);
+  return s;
+}
 std::string_view dir_name(Dir d) { return kDirNames[static_cast<int>(d)]; }
 std::string_view idsel_name(IdSel s) { return kIdNames[static_cast<int>(s)]; }
 int dir_dx(Dir d) { return kDirDx[static_cast<int>(d)]; }
@@ -288,7 +295,7 @@ std::string validate(const Instr& in) {
   } else if (fmt.modifier == FormatInfo::ReduceMod) {
     if (in.sub >= static_cast<int>(ReduceOp::Count)) return name + ": no such reduction operator";
     auto r = static_cast<ReduceOp>(in.sub);
-    if ((r == ReduceOp::And || r == ReduceOp::Or) && is_float(in.t))
+    if (reduce_op_is_bitwise(r) && is_float(in.t))
       return name + "." + std::string(reduce_op_name(r)) + " needs an integer type";
   }
 

@@ -54,7 +54,7 @@ enum class OperandKind : uint8_t { Preg = 0, Sreg = 1, Imm = 2, None = 3 };
 
 // Modifiers written in the mnemonic: pcmp.lt.i32, sred.add.f32.
 enum class Cond : uint8_t { Eq, Ne, Lt, Le, Gt, Ge, Count };
-enum class ReduceOp : uint8_t { Add, Max, Min, And, Or, Count };
+enum class ReduceOp : uint8_t { Add, Max, Min, And, Or, Xor, Mul, Count };
 // X-net directions, clockwise from north; (dx, dy) with y growing southwards (row index).
 enum class Dir : uint8_t { N, NE, E, SE, S, SW, W, NW, Count };
 // Identity selectors: plural (iproc, ixproc, iyproc) and singular (nproc, nxproc, nyproc, clock_hz).
@@ -62,6 +62,10 @@ enum class IdSel : uint8_t { Iproc, Ixproc, Iyproc, Nproc, Nxproc, Nyproc, Clock
 
 std::string_view cond_name(Cond);
 std::string_view reduce_op_name(ReduceOp);
+// The bitwise reduction operators (and, or, xor) take integer types only.
+bool reduce_op_is_bitwise(ReduceOp);
+// "add, max, min, and, or, xor, mul": the operators by name, for messages and the reference page.
+std::string reduce_op_list();
 std::string_view dir_name(Dir);
 std::string_view idsel_name(IdSel);
 int dir_dx(Dir);

@@ -83,8 +83,10 @@ std::string isa_reference_markdown() {
        "Every instruction has exactly one encoding; `validate()` rejects the rest.\n\n"
        "## Instructions\n\n"
        "T is the operand type (i8 u8 i16 u16 i32 u32 i64 u64 f32 f64), T2 a conversion's source type,\n"
-       "cc a condition (eq ne lt le gt ge), op a reduction operator (add max min and or). The cost\n"
-       "class is what the timing model (sim/timing, models/*.toml) charges.\n\n"
+       "cc a condition (eq ne lt le gt ge), op a reduction or scan operator\n"
+       "(" << reduce_op_list() << "; and, or and xor take integers only). The cost class is what the\n"
+       "timing model (sim/timing, models/*.toml) charges; a mul reduction or scan also multiplies at\n"
+       "each level of its tree.\n\n"
        "| instruction | types | unit | cost class | meaning |\n"
        "|---|---|---|---|---|\n";
   for (int i = 0; i < kNumOpcodes; ++i) {

@@ -193,7 +193,8 @@ inline T reduce_identity(ReduceOp op) {
       else return std::numeric_limits<T>::max();
     case ReduceOp::And:
       if constexpr (std::is_integral_v<T>) return static_cast<T>(~T(0)); else return T(0);
-    case ReduceOp::Or: return T(0);
+    case ReduceOp::Or: case ReduceOp::Xor: return T(0);
+    case ReduceOp::Mul: return T(1);
     default: return T(0);
   }
 }
@@ -205,6 +206,8 @@ inline T reduce_step(ReduceOp op, T acc, T v) {
     case ReduceOp::Min: return SemMin::apply(acc, v);
     case ReduceOp::And: if constexpr (std::is_integral_v<T>) return acc & v; else return acc;
     case ReduceOp::Or: if constexpr (std::is_integral_v<T>) return acc | v; else return acc;
+    case ReduceOp::Xor: if constexpr (std::is_integral_v<T>) return acc ^ v; else return acc;
+    case ReduceOp::Mul: return wrap_mul(acc, v);
     default: return acc;
   }
 }

@@ -30,6 +30,8 @@ Area area_of(Opcode op) {
 CostKey CostKey::of(const isa::Instr& in) {
   CostClass c = isa::op_info(in.op).cost;
   bool xn = c == CostClass::Xnet || c == CostClass::XnetCopy || c == CostClass::XnetPipe;
+  // A reduction's or scan's operator decides its cost (a product multiplies at every level).
+  if (c == CostClass::Reduce || c == CostClass::Scan) return of(in, in.sub);
   return of(in, xn && in.xkind == isa::OperandKind::Imm ? uint32_t(in.imm) : 0);
 }
 
@@ -133,10 +135,16 @@ uint64_t CostModel::cycles(const CostKey& k) const {
   const GlobalCosts& g = m_.global;
   unsigned w = k.t == DataType::None ? 32 : isa::width_bits(k.t);
   switch (c) {
-    case CostClass::Reduce:
-      return m_.pe_cost.issue + g.reduce_setup + uint64_t(levels_) * (g.reduce_level_cycles + uint64_t(w) * g.reduce_cycles_per_bit);
-    case CostClass::Scan:
-      return m_.pe_cost.issue + g.scan_setup + uint64_t(levels_) * (g.scan_level_cycles + uint64_t(w) * g.scan_cycles_per_bit);
+    case CostClass::Reduce: case CostClass::Scan: {
+      // The tree combines add, max, min and the bitwise operators bit-serially as the operand
+      // streams through a level; a product cannot be formed that way, so each level also
+      // multiplies on the PEs (a scan's up and down sweeps: twice).
+      bool scan = c == CostClass::Scan;
+      uint64_t per_level = scan ? g.scan_level_cycles + uint64_t(w) * g.scan_cycles_per_bit
+                                : g.reduce_level_cycles + uint64_t(w) * g.reduce_cycles_per_bit;
+      if (isa::ReduceOp(k.aux) == isa::ReduceOp::Mul) per_level += (scan ? 2 : 1) * pe_compute(CostClass::Mul, k.t, k.t2);
+      return m_.pe_cost.issue + (scan ? g.scan_setup : g.reduce_setup) + uint64_t(levels_) * per_level;
+    }
     case CostClass::GlobalOr: {
       uint64_t tree = g.globalor_setup + uint64_t(levels_) * g.globalor_level_cycles;
       return fmt.unit == isa::Unit::Acu || k.op == Opcode::BANY || k.op == Opcode::BNONE ? tree + m_.acu_cost.branch

@@ -20,7 +20,8 @@ constexpr int kNumAreas = static_cast<int>(Area::Count);
 const char* area_name(Area a);
 Area area_of(isa::Opcode op);
 
-// The part of an instruction its cost depends on. aux: the X-net distance.
+// The part of an instruction its cost depends on. aux: the X-net distance; for reductions and
+// scans, the operator (isa::ReduceOp).
 struct CostKey {
   isa::Opcode op = isa::Opcode::NOP;
   isa::DataType t = isa::DataType::None, t2 = isa::DataType::None;

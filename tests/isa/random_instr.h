@@ -20,8 +20,10 @@ inline Instr random_valid_instr(Opcode op, std::mt19937_64& rng, int registers =
   if (fmt.ntypes == 2) in.t2 = types[pick(int(types.size()))];
   if (fmt.modifier == FormatInfo::CondMod) in.sub = uint8_t(pick(int(Cond::Count)));
   if (fmt.modifier == FormatInfo::ReduceMod) {
-    int nops = is_float(in.t) ? 3 : int(ReduceOp::Count);
-    in.sub = uint8_t(pick(nops));
+    std::vector<uint8_t> ops;  // the bitwise operators take integers only
+    for (int r = 0; r < int(ReduceOp::Count); ++r)
+      if (!is_float(in.t) || !reduce_op_is_bitwise(ReduceOp(r))) ops.push_back(uint8_t(r));
+    in.sub = ops[pick(int(ops.size()))];
   }
   auto reg_for = [&](ValueRole role) -> uint8_t {
     DataType vt = role == ValueRole::Data ? in.t : role == ValueRole::Data2 ? in.t2 : DataType::U32;
