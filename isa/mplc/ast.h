@@ -122,8 +122,8 @@ enum class EK : uint8_t {
 enum class Builtin : uint8_t {
   None,
   Iproc, Ixproc, Iyproc, Nproc, Nxproc, Nyproc,                    // identities
-  ReduceAdd, ReduceMax, ReduceMin, ReduceAnd, ReduceOr, GlobalOr,  // plural -> singular
-  ScanAdd, ScanMax, ScanMin,                                       // plural -> plural
+  ReduceAdd, ReduceMax, ReduceMin, ReduceAnd, ReduceOr, ReduceXor, ReduceMul, GlobalOr,  // plural -> singular
+  ScanAdd, ScanMax, ScanMin, ScanAnd, ScanOr, ScanXor, ScanMul,                         // plural -> plural
   Sqrt, Floor, Ceil, Round, Fabs, Abs, Min, Max, Sin, Cos,         // math
   TimerStart, TimerElapsed, Printf, Phase,
 };

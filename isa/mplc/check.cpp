@@ -26,8 +26,10 @@ const BuiltinInfo kBuiltins[] = {
     {"iproc", Builtin::Iproc}, {"ixproc", Builtin::Ixproc}, {"iyproc", Builtin::Iyproc},
     {"nproc", Builtin::Nproc}, {"nxproc", Builtin::Nxproc}, {"nyproc", Builtin::Nyproc},
     {"reduceAdd", Builtin::ReduceAdd}, {"reduceMax", Builtin::ReduceMax}, {"reduceMin", Builtin::ReduceMin},
-    {"reduceAnd", Builtin::ReduceAnd}, {"reduceOr", Builtin::ReduceOr}, {"globalor", Builtin::GlobalOr},
+    {"reduceAnd", Builtin::ReduceAnd}, {"reduceOr", Builtin::ReduceOr}, {"reduceXor", Builtin::ReduceXor},
+    {"reduceMul", Builtin::ReduceMul}, {"globalor", Builtin::GlobalOr},
     {"scanAdd", Builtin::ScanAdd}, {"scanMax", Builtin::ScanMax}, {"scanMin", Builtin::ScanMin},
+    {"scanAnd", Builtin::ScanAnd}, {"scanOr", Builtin::ScanOr}, {"scanXor", Builtin::ScanXor}, {"scanMul", Builtin::ScanMul},
     {"sqrt", Builtin::Sqrt}, {"floor", Builtin::Floor}, {"ceil", Builtin::Ceil}, {"round", Builtin::Round},
     {"fabs", Builtin::Fabs}, {"abs", Builtin::Abs}, {"min", Builtin::Min}, {"max", Builtin::Max},
     {"sin", Builtin::Sin}, {"cos", Builtin::Cos},
@@ -859,16 +861,20 @@ class Checker {
         x.type = T_(TK::Double);
         return;
       case Builtin::ReduceAdd: case Builtin::ReduceMax: case Builtin::ReduceMin: case Builtin::ReduceAnd:
-      case Builtin::ReduceOr: case Builtin::GlobalOr: {
+      case Builtin::ReduceOr: case Builtin::ReduceXor: case Builtin::ReduceMul: case Builtin::GlobalOr: {
         if (!arity(x, 1, 1) || !need_scalar(x.args[0], x.name.c_str())) return;
-        if ((b == Builtin::ReduceAnd || b == Builtin::ReduceOr) && !need_integer(x.args[0], x.name.c_str())) return;
+        bool bitwise = b == Builtin::ReduceAnd || b == Builtin::ReduceOr || b == Builtin::ReduceXor;
+        if (bitwise && !need_integer(x.args[0], x.name.c_str())) return;
         if (b == Builtin::GlobalOr) { x.type = T_(TK::Int); return; }
         x.type = promote(x.args[0]->type);
         coerce(x.args[0], x.type);
         return;
       }
-      case Builtin::ScanAdd: case Builtin::ScanMax: case Builtin::ScanMin: {
+      case Builtin::ScanAdd: case Builtin::ScanMax: case Builtin::ScanMin: case Builtin::ScanAnd: case Builtin::ScanOr:
+      case Builtin::ScanXor: case Builtin::ScanMul: {
         if (!arity(x, 1, 2) || !need_scalar(x.args[0], x.name.c_str())) return;
+        bool bitwise = b == Builtin::ScanAnd || b == Builtin::ScanOr || b == Builtin::ScanXor;
+        if (bitwise && !need_integer(x.args[0], x.name.c_str())) return;
         if (x.args.size() == 2 && !need_scalar(x.args[1], "a scan's segment flag")) return;
         x.type = promote(x.args[0]->type);
         coerce(x.args[0], x.type);

@@ -1316,9 +1316,9 @@ class Gen {
     DataType dt = e->type->is_scalar() ? e->type->storage() : DataType::I32;
     switch (b) {
       case Builtin::ReduceAdd: case Builtin::ReduceMax: case Builtin::ReduceMin: case Builtin::ReduceAnd:
-      case Builtin::ReduceOr: {
+      case Builtin::ReduceOr: case Builtin::ReduceXor: case Builtin::ReduceMul: {
         const char* op = b == Builtin::ReduceAdd ? "add" : b == Builtin::ReduceMax ? "max" : b == Builtin::ReduceMin ? "min"
-                       : b == Builtin::ReduceAnd ? "and" : "or";
+                       : b == Builtin::ReduceAnd ? "and" : b == Builtin::ReduceOr ? "or" : b == Builtin::ReduceXor ? "xor" : "mul";
         V v = plural_reg(e->args[0].get());
         std::string rv = R(v);
         release(v);
@@ -1334,8 +1334,10 @@ class Gen {
         ins("sany " + R(d) + ", " + rf);
         return d;
       }
-      case Builtin::ScanAdd: case Builtin::ScanMax: case Builtin::ScanMin: {
-        const char* op = b == Builtin::ScanAdd ? "add" : b == Builtin::ScanMax ? "max" : "min";
+      case Builtin::ScanAdd: case Builtin::ScanMax: case Builtin::ScanMin: case Builtin::ScanAnd: case Builtin::ScanOr:
+      case Builtin::ScanXor: case Builtin::ScanMul: {
+        const char* op = b == Builtin::ScanAdd ? "add" : b == Builtin::ScanMax ? "max" : b == Builtin::ScanMin ? "min"
+                       : b == Builtin::ScanAnd ? "and" : b == Builtin::ScanOr ? "or" : b == Builtin::ScanXor ? "xor" : "mul";
         V v = plural_reg(e->args[0].get());
         V seg;
         if (e->args.size() == 2) seg = eval_flag(e->args[1].get());
