@@ -164,7 +164,10 @@ struct Expr {
 };
 
 // ------------------------------------------------------------------------------------ statements
-enum class SK : uint8_t { Expr, Decl, Block, If, While, DoWhile, For, Break, Continue, Return, All, Empty, Error };
+// Case, Default and Label stand alone in their block's list, before the statement they label.
+enum class SK : uint8_t {
+  Expr, Decl, Block, If, While, DoWhile, For, Break, Continue, Return, All, Empty, Switch, Case, Default, Goto, Label, Error
+};
 
 struct VarDecl {
   std::string name;
@@ -180,22 +183,37 @@ struct VarDecl {
 struct Stmt;
 using StmtP = std::unique_ptr<Stmt>;
 
+// A case label of a switch: its value (raw, in the switch's promoted type) and the group of
+// statements it enters (a group: the statements from a run of labels to the next label).
+struct CaseLabel {
+  int64_t value = 0;
+  Stmt* at = nullptr;
+  int group = 0;
+};
+
 struct Stmt {
   SK kind = SK::Error;
   Loc loc;
-  ExprP expr;                   // Expr, If/While/Do/For condition, Return value
+  ExprP expr;                   // Expr, If/While/Do/For/Switch condition, Return value, Case value
   ExprP init_expr, step;        // For
   StmtP init_stmt;              // For: a declaration as its first clause
-  StmtP body, else_body;        // If, While, Do, For, All
+  StmtP body, else_body;        // If, While, Do, For, All, Switch
   std::vector<StmtP> stmts;     // Block
   std::vector<std::unique_ptr<VarDecl>> decls;  // Decl
   std::vector<StructDef*> structs;              // Decl: struct types defined here
+  std::string name;             // Goto, Label: the label
 
   // --- filled by the checker
-  bool plural = false;          // If/While/Do/For: the condition is plural
-  Stmt* target = nullptr;       // Break/Continue: the loop
+  bool plural = false;          // If/While/Do/For/Switch: the condition is plural
+  Stmt* target = nullptr;       // Break/Continue: the loop or switch; Goto: the Label
   bool under_plural = false;    // Break/Continue/Return: inside plural control of the loop/function
   bool uses_continue = false;   // loops: a continue targets it
+  bool has_label = false;       // contains a goto label: dead-code removal must keep it
+  std::vector<CaseLabel> cases; // Switch: its case labels in source order
+  Stmt* default_label = nullptr;  // Switch
+  int groups = 0;               // Switch: groups of statements
+  int group = -1;               // Case, Default: the group it enters
+  Symbol* entry_group = nullptr;  // plural Switch: a hidden plural int, the group each PE enters
 };
 
 // ------------------------------------------------------------------------------------ top level

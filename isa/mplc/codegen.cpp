@@ -1603,7 +1603,8 @@ class Gen {
   // ======================================================================== statements
   void stmt(Stmt* s) {
     if (!s) return;
-    if (!reachable_ && level_ >= 1) return;  // dead code after a return, break or continue
+    // Dead code after a return, break, continue or goto; a label makes what follows it live.
+    if (!reachable_ && level_ >= 1 && !s->has_label) return;
     note(s->loc);
     switch (s->kind) {
       case SK::Expr: discard(s->expr.get()); break;
@@ -1625,9 +1626,167 @@ class Gen {
         ins("enpop");
         --en_depth_;
         break;
+      case SK::Switch: s->plural ? plural_switch(s) : singular_switch(s); break;
+      case SK::Goto: ins("b " + user_label(s->name)); break;
+      case SK::Label: label(user_label(s->name)); break;
+      case SK::Case: case SK::Default: throw Internal("a case label outside its switch");
       case SK::Empty: case SK::Error: break;
     }
     if (live_temps() != 0) throw Internal("a temporary outlives its statement");
+  }
+
+  // A goto label's assembly label, unique in the program.
+  std::string user_label(const std::string& name) {
+    auto it = user_labels_.find(name);
+    if (it != user_labels_.end()) return it->second;
+    return user_labels_[name] = new_label();
+  }
+
+  // ------------------------------------------------------------------------ switch
+  // A singular switch is a compare chain on the ACU: one scmp.eq and one bnz per label, then a
+  // branch to the default or past the body. The ISA has no indirect branch, so a jump table
+  // would need a new instruction; a chain costs two ACU instructions a label, and the ACU
+  // overlaps them with the array's work.
+  void singular_switch(Stmt* s) {
+    std::map<const Stmt*, std::string> at;
+    for (const CaseLabel& c : s->cases) at[c.at] = new_label();
+    if (s->default_label) at[s->default_label] = new_label();
+    std::string brk = new_label();
+    std::string otherwise = s->default_label ? at[s->default_label] : brk;
+    V v = eval(s->expr.get());
+    if (v.is_imm()) {  // a constant value: straight to its label
+      std::string target = otherwise;
+      for (const CaseLabel& c : s->cases)
+        if (c.value == v.imm) target = at[c.at];
+      ins("b " + target);
+    } else {
+      DataType dt = v.dt;
+      for (const CaseLabel& c : s->cases) {
+        V t = new_temp(RC::S, DataType::I32);
+        std::string rv = R(v);
+        ins("scmp.eq." + tn(dt) + " " + R(t) + ", " + rv + ", " + imm_text(dt, c.value));
+        std::string rt = R(t);
+        release(t);
+        ins("bnz " + rt + ", " + at[c.at]);
+      }
+      release(v);
+      loc_ = s->loc;
+      ins("b " + otherwise);
+    }
+    loops_.push_back({s, false, en_depth_, brk, ""});
+    bool before_first = true;
+    for (StmtP& c : s->body->stmts) {
+      if (c->kind == SK::Case || c->kind == SK::Default) {
+        label(at[c.get()]);
+        before_first = false;
+      } else if (before_first && c->kind == SK::Decl) {
+        allocate_locals(c.get());  // in scope below; its initializer never runs (C)
+      } else {
+        stmt(c.get());
+      }
+    }
+    loops_.pop_back();
+    label(brk);
+  }
+
+  // A plural switch drives the enable stack like an if/else chain that PEs fall through: every
+  // PE computes once the group of statements it enters (its case's, the default's, or past the
+  // last: none), into a hidden plural int. A switch level keeps the PEs that came in; each group
+  // is a level of the PEs whose entry group is at or before it (those that entered earlier and
+  // fell through, and the newcomers), less those a break took out of the switch (enclr clears
+  // them from the group level's saved bits, so they stay out of later groups).
+  void plural_switch(Stmt* s) {
+    Expr group_var;
+    group_var.kind = EK::Ident;
+    group_var.loc = s->loc;
+    group_var.sym = s->entry_group;
+    group_var.type = TypeTable::scalar(TK::Int);
+    group_var.plural = true;
+    local_storage(s->entry_group);
+    {
+      int none = s->default_label ? s->default_label->group : s->groups;
+      V v = in_reg(eval(s->expr.get()), RC::P);
+      DataType dt = v.dt;
+      LV lv = lvalue(&group_var);
+      V g = lv.k == LV::Reg ? fixed(RC::P, lv.reg, DataType::I32) : new_temp(RC::P, DataType::I32);
+      ins("pmov.i32 " + R(g) + ", " + std::to_string(none));
+      for (const CaseLabel& c : s->cases) {
+        V f = new_temp(RC::F, DataType::None);
+        std::string rv = R(v);
+        ins("pcmp.ne." + tn(dt) + " " + R(f) + ", " + rv + ", " + imm_text(dt, c.value));
+        std::string rf = R(f), rg = R(g);
+        release(f);
+        ins("psel.i32 " + rg + ", " + rf + ", " + rg + ", " + std::to_string(c.group));
+      }
+      release(v);
+      store(lv, g);
+      release(g);
+      release(lv);
+    }
+    loc_ = s->loc;
+    ins("enpush");  // the switch level: who came in
+    ++en_depth_;
+    loops_.push_back({s, true, en_depth_, "", ""});
+    int open = -1;  // the group whose level is pushed
+    for (StmtP& c : s->body->stmts) {
+      if (c->kind == SK::Case || c->kind == SK::Default) {
+        if (c->group == open) continue;  // a run of labels: one group
+        loc_ = c->loc;
+        if (open >= 0) {
+          ins("enpop");
+          --en_depth_;
+        }
+        LV lv = lvalue(&group_var);
+        V g = load(lv);
+        release(lv);
+        std::string rg = R(g);
+        release(g);
+        V f = new_temp(RC::F, DataType::None);
+        ins("pcmp.le.i32 " + R(f) + ", " + rg + ", " + std::to_string(c->group));
+        std::string rf = R(f);
+        release(f);
+        ins("enpush " + rf);
+        ++en_depth_;
+        open = c->group;
+        continue;
+      }
+      if (open < 0) {  // before the first label: never runs (C)
+        if (c->kind == SK::Decl) allocate_locals(c.get());
+        continue;
+      }
+      stmt(c.get());
+    }
+    loops_.pop_back();
+    loc_ = s->loc;
+    if (open >= 0) {
+      ins("enpop");
+      --en_depth_;
+    }
+    ins("enpop");
+    --en_depth_;
+  }
+
+  // A local's register or frame slot, given once, where its declaration is generated.
+  void local_storage(Symbol* s) {
+    if (storage_.count(s)) return;
+    Storage st;
+    st.plural = s->plural;
+    auto it = reg_of_.find(s);
+    if (it != reg_of_.end()) {
+      st.k = Storage::Reg;
+      st.reg = it->second;
+    } else {
+      st.k = Storage::Frame;
+      st.off = frame_slot(s->plural, s->type->size(), s->type->align());
+    }
+    storage_[s] = st;
+  }
+
+  // The storage of a declaration's variables without running its initializers (a switch's
+  // declarations before its first label: in scope, never executed).
+  void allocate_locals(Stmt* d) {
+    for (auto& v : d->decls)
+      if (v->sym && v->sym->scope == Symbol::Local && !(level_ >= 1 && v->sym->has_const_value && !v->sym->plural)) local_storage(v->sym);
   }
 
   void declare_local(VarDecl& v) {
@@ -1636,19 +1795,7 @@ class Gen {
     // Every read of a singular constant is folded; a plural one may still be reached through
     // proc[], the X-net or the router, which need it in storage.
     if (level_ >= 1 && s->has_const_value && !s->plural) return;
-    if (!storage_.count(s)) {
-      Storage st;
-      st.plural = s->plural;
-      auto it = reg_of_.find(s);
-      if (it != reg_of_.end()) {
-        st.k = Storage::Reg;
-        st.reg = it->second;
-      } else {
-        st.k = Storage::Frame;
-        st.off = frame_slot(s->plural, s->type->size(), s->type->align());
-      }
-      storage_[s] = st;
-    }
+    local_storage(s);
     if (!v.init) return;
     Expr ident;
     ident.kind = EK::Ident;
@@ -1699,8 +1846,11 @@ class Gen {
     Expr* c = s->expr.get();
     if (level_ >= 1 && c->has_value && c->type->is_scalar()) {
       bool t = fold::truthy(c->value, c->type->storage());
-      stmt(t ? s->body.get() : s->else_body.get());
-      return;
+      Stmt* dropped = t ? s->else_body.get() : s->body.get();
+      if (!dropped || !dropped->has_label) {  // a goto may still reach into the arm not taken
+        stmt(t ? s->body.get() : s->else_body.get());
+        return;
+      }
     }
     if (!s->plural) {
       std::string other = new_label();
@@ -1739,7 +1889,7 @@ class Gen {
     Expr* c = s->expr.get();
     bool constant = c && level_ >= 1 && c->has_value && c->type->is_scalar();
     bool never = constant && !fold::truthy(c->value, c->type->storage());
-    if (never && s->kind != SK::DoWhile) return;
+    if (never && s->kind != SK::DoWhile && !s->has_label) return;
     std::string top = new_label(), cont = new_label(), brk = new_label();
     if (!s->plural) {
       if (s->kind == SK::DoWhile) {
@@ -1753,7 +1903,7 @@ class Gen {
         return;
       }
       label(top);
-      if (c && !constant) branch_if(c, false, brk);
+      if (c && (!constant || never)) branch_if(c, false, brk);  // never: a goto into the body is the only way in
       loops_.push_back({s, false, en_depth_, brk, cont});
       stmt(s->body.get());
       loops_.pop_back();
@@ -1886,6 +2036,7 @@ class Gen {
     fn_ = &f;
     lines_.clear();
     storage_.clear();
+    user_labels_.clear();
     loops_.clear();
     frame_[0] = frame_[1] = 0;
     reachable_ = true;
@@ -2103,6 +2254,7 @@ class Gen {
   uint32_t frame_[2] = {0, 0};  // singular frame (ACU memory), plural frame (PE memory)
   std::map<Symbol*, Storage> storage_;
   std::map<Symbol*, int> reg_of_;
+  std::map<std::string, std::string> user_labels_;  // goto labels
   std::vector<LoopCtx> loops_;
   int en_depth_ = 0;
   bool entry_level_ = false;

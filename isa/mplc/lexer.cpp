@@ -21,6 +21,8 @@ const std::unordered_map<std::string, T>& keywords() {
       {"while", T::KwWhile},     {"do", T::KwDo},             {"for", T::KwFor},
       {"break", T::KwBreak},     {"continue", T::KwContinue}, {"return", T::KwReturn},
       {"all", T::KwAll},         {"sizeof", T::KwSizeof},
+      {"switch", T::KwSwitch},   {"case", T::KwCase},         {"default", T::KwDefault},
+      {"goto", T::KwGoto},
   };
   return k;
 }

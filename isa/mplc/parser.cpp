@@ -489,6 +489,39 @@ class Parser {
         s->body = statement();
         return s;
       }
+      case T::KwSwitch: {
+        StmtP s = stmt_node(SK::Switch, next().loc);
+        expect(T::LParen, "after 'switch'");
+        s->expr = expr();
+        expect(T::RParen, "after the switch value");
+        s->body = statement();
+        return s;
+      }
+      case T::KwCase: {
+        StmtP s = stmt_node(SK::Case, next().loc);
+        s->expr = cond_expr();
+        expect(T::Colon, "after the case value");
+        return s;
+      }
+      case T::KwDefault: {
+        StmtP s = stmt_node(SK::Default, next().loc);
+        expect(T::Colon, "after 'default'");
+        return s;
+      }
+      case T::KwGoto: {
+        StmtP s = stmt_node(SK::Goto, next().loc);
+        s->name = expect(T::Ident, "(a label) after 'goto'").text;
+        expect(T::Semi, "after the goto");
+        return s;
+      }
+      case T::Ident:
+        if (peek(1).kind == T::Colon) {
+          StmtP s = stmt_node(SK::Label, t.loc);
+          s->name = next().text;
+          next();  // :
+          return s;
+        }
+        break;
       case T::KwElse: fail(t.loc, "'else' without an 'if'");
       default: break;
     }

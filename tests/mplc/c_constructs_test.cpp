@@ -1,6 +1,7 @@
-// MPL closer to C (issue 13, part 1): the reductions and scans that complete the set. Each
-// program runs at every optimisation level and on a register-starved target, its results
-// checked against the same computation on the host.
+// MPL closer to C (issue 13, part 1): switch (singular and plural, fall-through, break,
+// default anywhere), goto in singular control, and the reductions and scans that complete the
+// set. Each program runs at every optimisation level and on a register-starved target, its
+// results checked against the same C on the host; each mistake gets its own message.
 
 #include "tests/mplc/mplc_harness.h"
 
@@ -25,6 +26,230 @@ const char* const kHashMpl =
     "}\n";
 
 }  // namespace
+
+TEST(CConstructs, SingularSwitchFallsThroughBreaksAndContinues) {
+  MplRun r = run_levels(R"(
+    int f(int i) {
+      int total = 0;
+      switch (i) {
+        case 0: total += 1;
+        case 1: total += 10; break;
+        default: total += 100;              // not last: falls into case 5
+        case 5: case 6: total += 1000; break;
+        case -1: return -7;
+        case 7: { int k; for (k = 0; k < 3; k++) { if (k == 1) break; total += 7; } }
+        case 'A': total += 65;
+      }
+      return total;
+    }
+    void main() {
+      int i, sum = 0;
+      for (i = -2; i < 9; i++) {
+        switch (i & 3) { case 3: continue; }   // continue leaves the switch and the iteration
+        sum = sum * 3 + f(i);
+      }
+      long long big = 5000000000LL;
+      switch (big) { case 5000000000LL: sum += 1; break; case 705032704: sum += 1000; }
+      switch (sum) { default: sum -= 2; }
+      switch (2) { case 1: sum = 0; case 2: sum += 100000; case 3: sum += 1; }   // a constant value
+      printf("%d %d %d\n", sum, f('A'), f(7));
+    }
+  )");
+  auto f = [](int i) {
+    int total = 0;
+    switch (i) {
+      case 0: total += 1; [[fallthrough]];
+      case 1: total += 10; break;
+      default: total += 100; [[fallthrough]];
+      case 5: case 6: total += 1000; break;
+      case -1: return -7;
+      case 7: { for (int k = 0; k < 3; k++) { if (k == 1) break; total += 7; } } [[fallthrough]];
+      case 'A': total += 65;
+    }
+    return total;
+  };
+  int sum = 0;
+  for (int i = -2; i < 9; i++) {
+    if ((i & 3) == 3) continue;
+    sum = sum * 3 + f(i);
+  }
+  sum += 1;
+  sum -= 2;
+  sum += 100001;
+  EXPECT_EQ(r.console, std::to_string(sum) + " " + std::to_string(f('A')) + " " + std::to_string(f(7)) + "\n");
+}
+
+TEST(CConstructs, PluralSwitchRunsEachCaseWithItsPes) {
+  MplRun r = run_levels(R"(
+    plural int out[6];
+    int runs;
+    plural int classify(plural int v) {
+      switch (v & 3) {
+        case 0: return 10;
+        case 1: v += 5;
+        case 2: return v;    // a return under plural control: these PEs leave the function
+      }
+      return -1;
+    }
+    void main() {
+      plural int v = iproc % 11, acc = 0, i;
+      switch (v) {
+        case 1: acc += 1;
+        case 2: acc += 2; break;
+        case 3: if (iproc & 1) break; acc += 30;   // break under a plural if
+        default: acc += 100;
+        case 7: case 8: acc += 1000; break;
+        case 9: acc -= 5;
+      }
+      out[0] = acc;
+      out[1] = 5;
+      switch (v % 4) { default: out[1] = -1; break; case 0: out[1] = 0; case 1: out[1] += 10; }
+      // In a plural loop: continue leaves the switch and the iteration, break only the switch.
+      acc = 0;
+      for (i = 0; i < v; i++) {
+        switch ((i + iproc) % 5) {
+          case 0: continue;
+          case 1: acc += i; break;
+          case 2: if (i > 6) break; acc += 100;
+          case 3: acc += 1000; break;
+          default: acc += 7;
+        }
+        acc += 1;
+      }
+      out[2] = acc;
+      // Nested: a plural switch in a plural switch, a singular one inside.
+      out[3] = 0;
+      switch (iproc % 3) {
+        case 0:
+          switch (iproc % 5) { case 0: out[3] = 1; break; case 4: out[3] = 2; }
+          break;
+        case 1: {
+          int k;
+          for (k = 0; k < 4; k++) switch (k) { case 2: out[3] += 10 * k; break; default: out[3] += 1; }
+        }
+      }
+      out[4] = classify(iproc);
+      // Singular statements in each case run once, on the ACU, whoever is active.
+      runs = 0;
+      out[5] = 0;
+      switch (v) { case 100: runs++; out[5] = 1; break; case 4: runs += 2; out[5] = 2; }
+      plural char c = iproc;
+      switch (c) { case -128: out[5] = 7; break; case 'a': out[5] = 8; }
+      printf("%d\n", runs);
+    }
+  )");
+  EXPECT_EQ(r.console, "3\n");
+  auto classify = [](int v) {
+    switch (v & 3) {
+      case 0: return 10;
+      case 1: v += 5; [[fallthrough]];
+      case 2: return v;
+    }
+    return -1;
+  };
+  for (uint32_t p = 0; p < r.npe(); ++p) {
+    int ip = int(p), v = ip % 11, acc = 0;
+    switch (v) {
+      case 1: acc += 1; [[fallthrough]];
+      case 2: acc += 2; break;
+      case 3: if (ip & 1) break; acc += 30; [[fallthrough]];
+      default: acc += 100; [[fallthrough]];
+      case 7: case 8: acc += 1000; break;
+      case 9: acc -= 5;
+    }
+    EXPECT_EQ(r.plural<int32_t>("out", 0)[p], acc) << p;
+    int o1 = 5;
+    switch (v % 4) { default: o1 = -1; break; case 0: o1 = 0; [[fallthrough]]; case 1: o1 += 10; }
+    EXPECT_EQ(r.plural<int32_t>("out", 1)[p], o1) << p;
+    acc = 0;
+    for (int i = 0; i < v; i++) {
+      switch ((i + ip) % 5) {
+        case 0: continue;
+        case 1: acc += i; break;
+        case 2: if (i > 6) break; acc += 100; [[fallthrough]];
+        case 3: acc += 1000; break;
+        default: acc += 7;
+      }
+      acc += 1;
+    }
+    EXPECT_EQ(r.plural<int32_t>("out", 2)[p], acc) << p;
+    int o3 = 0;
+    switch (ip % 3) {
+      case 0:
+        switch (ip % 5) { case 0: o3 = 1; break; case 4: o3 = 2; }
+        break;
+      case 1:
+        for (int k = 0; k < 4; k++) switch (k) { case 2: o3 += 10 * k; break; default: o3 += 1; }
+    }
+    EXPECT_EQ(r.plural<int32_t>("out", 3)[p], o3) << p;
+    EXPECT_EQ(r.plural<int32_t>("out", 4)[p], classify(ip)) << p;
+    int o5 = v == 4 ? 2 : 0;
+    int8_t c = int8_t(uint8_t(p));
+    if (c == -128) o5 = 7;
+    else if (c == 'a') o5 = 8;
+    EXPECT_EQ(r.plural<int32_t>("out", 5)[p], o5) << p;
+  }
+}
+
+TEST(CConstructs, PluralSwitchCostsOneEnableLevelPerGroup) {
+  // The entry group is computed once (a compare and a select per label); each group then costs
+  // a compare and its enable level, not one compare per label before it.
+  isa::Program p = compile_mpl(R"(
+    plural int out;
+    void main() {
+      switch (iproc % 8) { case 0: case 1: out = 1; break; case 2: out = 2; break; default: out = 3; case 5: out += 4; }
+    }
+  )", 1, model("mp1-1k"));
+  size_t pcmp = 0, psel = 0, enpush = 0;
+  for (const isa::Instr& in : p.code) {
+    pcmp += in.op == isa::Opcode::PCMP;
+    psel += in.op == isa::Opcode::PSEL;
+    enpush += in.op == isa::Opcode::ENPUSH;
+  }
+  EXPECT_EQ(psel, 4u);           // one per case label
+  EXPECT_EQ(pcmp, 4u + 4u);      // one per label, one per group
+  EXPECT_EQ(enpush, 1u + 4u);    // the switch level and one per group
+}
+
+TEST(CConstructs, GotoInSingularControl) {
+  MplRun r = run_levels(R"(
+    plural int out;
+    void main() {
+      int i = 0, s = 0, j;
+    again:
+      s += i;
+      if (++i < 10) goto again;          // backwards: a loop
+      goto skip;                         // forwards, over code that never runs
+      s = -1;
+    skip:
+      for (i = 0; i < 5; i++)
+        for (j = 0; j < 5; j++)
+          if (i * j == 6) goto done;     // out of two loops
+      s = -2;
+    done:
+      s = s * 100 + i * 10 + j;
+      goto inside;                       // into a block (C allows it)
+      { s += 1000; inside: s += 1; }
+      goto hidden;                       // into the arm of a constant if, and a while (0)
+      if (0) { hidden: s += 20000; goto on; }
+    on:
+      goto inloop;
+      while (0) { inloop: s += 300000; }
+      out = 0;
+      if (iproc < 5) {                   // within one arm of a plural if: a singular branch
+        int n = 0;
+      top:
+        out += iproc;
+        if (++n < 3) goto top;
+      }
+      printf("%d\n", s);
+    }
+  )");
+  int s = 45 * 100 + 2 * 10 + 3 + 1 + 20000 + 300000;
+  EXPECT_EQ(r.console, std::to_string(s) + "\n");
+  auto out = r.plural<int32_t>("out");
+  for (uint32_t p = 0; p < r.npe(); ++p) EXPECT_EQ(out[p], p < 5 ? int(3 * p) : 0) << p;
+}
 
 TEST(CConstructs, ReductionsAndScansMatchTheHost) {
   // Every operator over hashed values with about a third of the PEs disabled, and over no PE
@@ -133,4 +358,36 @@ void expect_error(const std::string& src, int line, int col, const std::string& 
 TEST(CConstructsErrors, BitwiseReductionsTakeIntegers) {
   expect_error("void main() { float f; int s = reduceXor(f); }", 1, 42, "reduceXor needs an integer, not float");
   expect_error("void main() { plural float f; f = scanAnd(f); }", 1, 43, "scanAnd needs an integer, not float");
+}
+
+TEST(CConstructsErrors, SwitchMistakes) {
+  expect_error("void main() { int x = 1; switch (x) { case 1: case 1: break; } }", 1, 52, "duplicate case value 1 (first at line 1)");
+  expect_error("const int A = 3;\nvoid main() { switch (2) { case A: case 3: ; } }", 2, 41, "duplicate case value 3");
+  expect_error("void main() { int x = 1, y = 2; switch (x) { case y: break; } }", 1, 51, "a case label must be an integer constant");
+  expect_error("void main() { switch (iproc) { case iproc: break; } }", 1, 37, "a case label must be an integer constant");
+  expect_error("void main() { switch (1) { default: break; default: break; } }", 1, 44, "a switch has one default label");
+  expect_error("void main() { float f = 1; switch (f) { } }", 1, 36, "a switch needs an integer, not float");
+  expect_error("void main() { case 1: ; }", 1, 15, "'case' outside a switch");
+  expect_error("void main() { default: ; }", 1, 15, "'default' outside a switch");
+  expect_error("void main() { switch (1) { case 1: if (1) { case 2: ; } } }", 1, 45, "a case label must stand directly in its switch's braces");
+  expect_error("void main() { switch (1) case 1: ; }", 1, 26, "the body of a switch is a block in braces");
+  expect_error("void main() { int s = 0; switch (s) { case 0: if (iproc > 3) break; } }", 1, 62,
+               "'break' under a plural condition cannot leave a singular switch");
+  expect_error("void main() { int s; for (s = 0; s < 3; s++) switch (iproc) { case 1: continue; } }", 1, 71,
+               "'continue' under a plural condition cannot leave a singular loop");
+  expect_error("void main() { switch (1) { case 1 break; } }", 1, 35, "expected ':' after the case value");
+  expect_error("void main() { break; }", 1, 15, "'break' outside a loop or switch");
+  expect_error("void main() { continue; }", 1, 15, "'continue' outside a loop");
+}
+
+TEST(CConstructsErrors, GotoMistakes) {
+  expect_error("void main() { goto nowhere; }", 1, 15, "there is no label 'nowhere' in 'main'");
+  expect_error("void main() { a: ; a: ; }", 1, 20, "label 'a' is defined twice in 'main' (first at line 1)");
+  expect_error("void main() {\n  if (iproc > 3) { goto out; }\nout: ;\n}", 2, 20,
+               "goto 'out' would leave the plural if at line 2 (the enable stack would be left inconsistent): restructure with break or continue, or set a flag");
+  expect_error("void main() {\n  goto in;\n  while (iproc < 3) { in: ; }\n}", 2, 3, "goto 'in' would jump into the plural while loop at line 3");
+  expect_error("void main() {\n  if (iproc) { a: ; } else { goto a; }\n}", 2, 30, "would leave the else of the plural if at line 2");
+  expect_error("void main() {\n  switch (iproc) { case 1: goto b; case 2: b: ; }\n}", 2, 28, "would leave a case of the plural switch at line 2");
+  expect_error("void main() {\n  all { goto c; }\nc: ;\n}", 2, 9, "would leave the 'all' at line 2");
+  expect_error("void main() {\n  switch (iproc) { x: ; case 1: goto x; }\n}", 2, 20, "a label before the first case of a plural switch can never be reached");
 }
