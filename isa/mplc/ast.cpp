@@ -42,7 +42,8 @@ std::string Type::name() const {
     case TK::Float: return "float";
     case TK::Double: return "double";
     case TK::Array: return elem->name() + "[" + std::to_string(count) + "]";
-    case TK::Struct: return "struct " + (sdef ? sdef->name : std::string("?"));
+    case TK::Struct: return (sdef && sdef->is_union ? "union " : "struct ") + (sdef ? sdef->name : std::string("?"));
+    case TK::Named: return tdef ? tdef->name : "?";
     default: return "<error>";
   }
 }
@@ -66,7 +67,7 @@ DataType Type::storage() const {
 const Type* TypeTable::scalar(TK k) {
   static const Type kScalars[] = {
       {TK::Void}, {TK::Char}, {TK::UChar}, {TK::Short}, {TK::UShort}, {TK::Int}, {TK::UInt},
-      {TK::LLong}, {TK::ULLong}, {TK::Float}, {TK::Double}, {TK::Array}, {TK::Struct}, {TK::Error},
+      {TK::LLong}, {TK::ULLong}, {TK::Float}, {TK::Double}, {TK::Array}, {TK::Struct}, {TK::Named}, {TK::Error},
   };
   return &kScalars[static_cast<int>(k)];
 }
@@ -88,6 +89,16 @@ const Type* TypeTable::structure(StructDef* def) {
     slot = std::make_unique<Type>();
     slot->kind = TK::Struct;
     slot->sdef = def;
+  }
+  return slot.get();
+}
+
+const Type* TypeTable::named(TypedefDef* def) {
+  auto& slot = named_[def];
+  if (!slot) {
+    slot = std::make_unique<Type>();
+    slot->kind = TK::Named;
+    slot->tdef = def;
   }
   return slot.get();
 }

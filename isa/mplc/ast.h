@@ -16,17 +16,21 @@
 namespace mpsim::mplc {
 
 // ------------------------------------------------------------------------------------ types
+// Named: a typedef name as the parser saw it; the checker replaces it by the type it names, so
+// no later pass meets one. Struct covers unions too (StructDef::is_union).
 enum class TK : uint8_t {
-  Void, Char, UChar, Short, UShort, Int, UInt, LLong, ULLong, Float, Double, Array, Struct, Error
+  Void, Char, UChar, Short, UShort, Int, UInt, LLong, ULLong, Float, Double, Array, Struct, Named, Error
 };
 
 struct StructDef;
+struct TypedefDef;
 
 struct Type {
   TK kind = TK::Error;
   const Type* elem = nullptr;  // arrays
   uint32_t count = 0;          // arrays: elements
-  StructDef* sdef = nullptr;   // structs
+  StructDef* sdef = nullptr;   // structs and unions
+  TypedefDef* tdef = nullptr;  // Named
 
   bool is_error() const { return kind == TK::Error; }
   bool is_void() const { return kind == TK::Void; }
@@ -59,6 +63,7 @@ struct StructDef {
   std::string name;
   std::vector<std::unique_ptr<Field>> fields;
   uint32_t size = 0, align = 1;
+  bool is_union = false;  // every member at offset 0, the size of the largest
   bool complete = false;
   Loc loc;
   bool laid_out = false;  // the checker has computed the fields' types and offsets
@@ -68,6 +73,29 @@ struct StructDef {
   }
 };
 
+// `typedef BASE NAME[dims];`: plural and const travel with the name (`typedef plural int pint;`).
+struct TypedefDef {
+  std::string name;
+  Loc loc;
+  const Type* base = nullptr;               // as written (may itself be Named)
+  std::vector<std::unique_ptr<Expr>> dims;  // constant expressions, outermost first
+  bool plural = false, is_const = false;
+  const Type* type = nullptr;               // the checker's: base resolved, with its dimensions
+  bool resolving = false;
+};
+
+// `enum TAG { A, B = 5, C };`: the enumerators are int constants; the type behaves as int.
+struct Enumerator {
+  std::string name;
+  Loc loc;
+  std::unique_ptr<Expr> value;  // null: one more than the one before (the first: 0)
+};
+struct EnumDef {
+  std::string name;
+  Loc loc;
+  std::vector<Enumerator> items;
+};
+
 // Owns every composite type; scalars are shared singletons.
 class TypeTable {
  public:
@@ -75,11 +103,13 @@ class TypeTable {
   static const Type* error() { return scalar(TK::Error); }
   const Type* array(const Type* elem, uint32_t count);
   const Type* structure(StructDef* def);
+  const Type* named(TypedefDef* def);
   StructDef* new_struct(std::string name, Loc loc);
 
  private:
   std::map<std::pair<const Type*, uint32_t>, std::unique_ptr<Type>> arrays_;
   std::map<StructDef*, std::unique_ptr<Type>> structs_;
+  std::map<TypedefDef*, std::unique_ptr<Type>> named_;
   std::vector<std::unique_ptr<StructDef>> defs_;
 };
 
@@ -92,7 +122,8 @@ struct FuncDecl;
 struct VarDecl;
 
 struct Symbol {
-  enum Kind : uint8_t { Var, Func } kind = Var;
+  // EnumConst: an enumerator (an int constant, no storage); Typedef: a type name.
+  enum Kind : uint8_t { Var, Func, EnumConst, Typedef } kind = Var;
   enum Scope : uint8_t { Global, Local, Param, StaticLocal } scope = Global;
   std::string name;
   std::string label;  // globals, static locals, functions: the assembly label
@@ -102,6 +133,7 @@ struct Symbol {
   bool is_const = false;
   bool is_register = false;
   bool is_extern = false;
+  bool is_visible = false;       // exported to the front end like extern data (NAME, NAME.end)
   // Must live in memory: arrays, structs, and variables the router reaches.
   bool memory_bound = false;
   bool has_const_value = false;  // a const scalar with a constant initializer
@@ -146,6 +178,7 @@ struct Expr {
   Token lit;                     // the literal token (its suffix decides the type)
   const Type* cast_type = nullptr;  // casts and sizeof(type)
   bool cast_plural = false;      // (plural int) e
+  bool cast_singular = false;    // (singular int) e: the default said explicitly
   Net net = Net::Xnet;
   isa::Dir dir = isa::Dir::N;
   int depth = 1;                 // nesting depth of this subtree (the parser bounds it)
@@ -176,6 +209,7 @@ struct VarDecl {
   std::vector<ExprP> dims;        // constant expressions, outermost first; null: `[]`
   const Type* type = nullptr;     // the checker's
   bool plural = false, is_const = false, is_register = false, is_extern = false, is_static = false;
+  bool is_visible = false;
   ExprP init;  // an expression or an InitList
   Symbol* sym = nullptr;
 };
@@ -200,7 +234,9 @@ struct Stmt {
   StmtP body, else_body;        // If, While, Do, For, All, Switch
   std::vector<StmtP> stmts;     // Block
   std::vector<std::unique_ptr<VarDecl>> decls;  // Decl
-  std::vector<StructDef*> structs;              // Decl: struct types defined here
+  std::vector<StructDef*> structs;              // Decl: struct and union types defined here
+  std::vector<EnumDef*> enums;                  // Decl: enum types defined here
+  std::vector<TypedefDef*> typedefs;            // Decl: `typedef ...;`
   std::string name;             // Goto, Label: the label
 
   // --- filled by the checker
@@ -242,12 +278,16 @@ struct FuncDecl {
 
 struct TopDecl {
   std::unique_ptr<VarDecl> var;   // a global variable, or
-  std::unique_ptr<FuncDecl> func; // a function, or neither (a struct definition alone)
-  std::vector<StructDef*> structs;  // struct types defined by this declaration
+  std::unique_ptr<FuncDecl> func; // a function, or neither (a type definition alone)
+  std::vector<StructDef*> structs;  // struct and union types defined by this declaration
+  std::vector<EnumDef*> enums;      // enum types defined by it
+  std::vector<TypedefDef*> typedefs;  // `typedef ...;`
 };
 
 struct Unit {
   TypeTable types;
+  std::vector<std::unique_ptr<TypedefDef>> typedefs;
+  std::vector<std::unique_ptr<EnumDef>> enums;
   std::vector<TopDecl> decls;
   std::vector<std::unique_ptr<Symbol>> symbols;  // owned here, referenced from the tree
 };

@@ -150,7 +150,9 @@ class Checker {
       if (td.func) declare_function(*td.func);
     // Pass 2: in order, as C reads them.
     for (TopDecl& td : u_.decls) {
+      for (EnumDef* e : td.enums) enum_decl(*e);
       for (StructDef* s : td.structs) layout(s);
+      for (TypedefDef* t : td.typedefs) typedef_decl(*t);
       if (td.var) global_var(*td.var);
       if (td.func && td.func->body) function_body(*td.func);
     }
@@ -227,20 +229,27 @@ class Checker {
   }
 
   // ------------------------------------------------------------------ types and layout
+  // Members in order, each at its alignment; a union's all at 0, its size the largest's.
   void layout(StructDef* s) {
     if (s->laid_out || !s->complete) return;
+    const char* kind = s->is_union ? "union" : "struct";
     uint64_t off = 0;
     uint32_t align = 1;
     for (auto& f : s->fields) {
       f->type = with_dims(f->base, f->dims, nullptr, f->loc);
-      if (f->type->is_void()) { err(f->loc, "a struct member cannot be void"); f->type = TypeTable::error(); }
+      if (f->type->is_void()) { err(f->loc, std::string("a ") + kind + " member cannot be void"); f->type = TypeTable::error(); }
       if (f->type->is_struct() && f->type->size() == 0) { err(f->loc, "member '" + f->name + "' has an incomplete struct type"); f->type = TypeTable::error(); }
       uint32_t a = std::max<uint32_t>(1, f->type->align());
-      off = (off + a - 1) / a * a;
-      f->offset = uint32_t(off);
-      off += f->type->size();
+      if (s->is_union) {
+        f->offset = 0;
+        off = std::max<uint64_t>(off, f->type->size());
+      } else {
+        off = (off + a - 1) / a * a;
+        f->offset = uint32_t(off);
+        off += f->type->size();
+      }
       align = std::max(align, a);
-      if (off > kMaxObjectBytes) { err(f->loc, "struct '" + s->name + "' is too large"); off = 0; break; }
+      if (off > kMaxObjectBytes) { err(f->loc, std::string(kind) + " '" + s->name + "' is too large"); off = 0; break; }
     }
     off = (off + align - 1) / align * align;
     if (off == 0) { off = align; }  // an empty struct still occupies memory
@@ -265,6 +274,7 @@ class Checker {
   }
 
   const Type* with_dims(const Type* base, std::vector<ExprP>& dims, const Expr* init, Loc loc) {
+    base = resolved(base);
     if (base->is_error()) {
       for (auto& d : dims) if (d) expr(d);
       return base;
@@ -288,6 +298,77 @@ class Checker {
       t = u_.types.array(t, counts[i]);
     }
     return t;
+  }
+
+  // ------------------------------------------------------------------ typedefs and enums
+  // The type a typedef name stands for (computed once, where the typedef is checked: its array
+  // sizes are constants of that scope).
+  const Type* resolved(const Type* t) {
+    if (!t || t->kind != TK::Named) return t;
+    return typedef_type(*t->tdef);
+  }
+  const Type* typedef_type(TypedefDef& d) {
+    if (d.type) return d.type;
+    if (d.resolving) return TypeTable::error();  // cannot happen: a typedef names earlier types only
+    d.resolving = true;
+    // Without dimensions it may name a struct still incomplete here (typedef struct node node_t;).
+    d.type = d.dims.empty() ? resolved(d.base) : with_dims(d.base, d.dims, nullptr, d.loc);
+    d.resolving = false;
+    return d.type;
+  }
+  // Pass 1 (signatures, before any typedef is checked): the type a typedef chain ends in, and
+  // whether a link adds array dimensions (an array type, which no signature may hold).
+  static const Type* signature_type(const Type* t, bool* is_array) {
+    *is_array = false;
+    while (t && t->kind == TK::Named) {
+      if (!t->tdef->dims.empty()) { *is_array = true; return TypeTable::error(); }
+      t = t->tdef->base;
+    }
+    return t;
+  }
+
+  void typedef_decl(TypedefDef& d) {
+    const Type* t = typedef_type(d);
+    Symbol* s = new_symbol(Symbol::Typedef, d.name, d.loc);
+    s->type = t;
+    s->plural = d.plural;
+    if (declarable(d.name, d.loc)) bind(s);
+  }
+
+  // Enumerators: int constants, each one more than the last unless given a value.
+  void enum_decl(EnumDef& e) {
+    int64_t next = 0;
+    bool past_int = false;  // the previous value was INT_MAX: an implicit next one overflows
+    for (Enumerator& it : e.items) {
+      int64_t v = next;
+      if (it.value) {
+        expr(it.value);
+        const Expr& x = *it.value;
+        if (!x.type->is_error()) {
+          if (!x.type->is_integer() || !x.has_value) {
+            err(x.loc, "an enumerator's value must be an integer constant");
+          } else {
+            v = fold::as_int64(x.value, x.type->storage());
+            if (x.type->is_unsigned() && x.type->size() == 8 && v < 0) v = INT64_MAX;  // huge: reported below
+            if (v < INT32_MIN || v > INT32_MAX) {
+              err(x.loc, "enumerator '" + it.name + "' = " + std::to_string(v) + " does not fit in an int");
+              v = 0;
+            }
+          }
+        }
+      } else if (past_int) {
+        err(it.loc, "enumerator '" + it.name + "' would be past the largest int: give it a value");
+      }
+      Symbol* s = new_symbol(Symbol::EnumConst, it.name, it.loc);
+      s->scope = fn_ ? Symbol::Local : Symbol::Global;
+      s->type = T_(TK::Int);
+      s->is_const = true;
+      s->has_const_value = true;
+      s->const_value = fold::convert(v, DataType::I64, DataType::I32);
+      if (declarable(it.name, it.loc)) bind(s);
+      past_int = v == INT32_MAX;
+      next = past_int ? v : v + 1;
+    }
   }
 
   // ------------------------------------------------------------------ conversions
@@ -389,6 +470,7 @@ class Checker {
         return;
       case EK::SizeofType:
       case EK::SizeofExpr: {
+        if (x.kind == EK::SizeofType) x.cast_type = resolved(x.cast_type);
         const Type* t = x.cast_type;
         if (x.kind == EK::SizeofExpr) {
           // The operand is not evaluated (C); its uses must not count for the allocator.
@@ -426,7 +508,17 @@ class Checker {
       return;
     }
     if (s->kind == Symbol::Func) { err(x.loc, "'" + x.name + "' is a function: call it"); return; }
+    if (s->kind == Symbol::Typedef) {
+      err(x.loc, "'" + x.name + "' is a type name, not a value: declare a variable of it, or use it in a cast or sizeof");
+      return;
+    }
     x.sym = s;
+    if (s->kind == Symbol::EnumConst) {  // a constant: no storage, no register weight
+      x.type = s->type;
+      x.has_value = true;
+      x.value = s->const_value;
+      return;
+    }
     x.type = s->type;
     x.plural = s->plural;
     x.lvalue = true;
@@ -649,8 +741,13 @@ class Checker {
   }
 
   void cast(Expr& x) {
+    x.cast_type = resolved(x.cast_type);
     expr(x.a);
     if (x.a->type->is_error() || x.cast_type->is_error()) return;
+    if (x.cast_singular && x.a->plural) {
+      err(x.loc, "a cast cannot make a plural value singular: reduce it (reduceAdd, reduceMax, ...) or read one PE with proc[]");
+      return;
+    }
     if (x.cast_type->is_void()) { x.type = x.cast_type; x.plural = x.a->plural; return; }
     if (!x.cast_type->is_scalar()) { err(x.loc, "a cast converts to a number type, not " + x.cast_type->name()); return; }
     if (!need_scalar(x.a, "a cast")) return;
@@ -950,6 +1047,7 @@ class Checker {
     s->is_const = v.is_const;
     s->is_register = v.is_register;
     s->is_extern = v.is_extern;
+    s->is_visible = v.is_visible;
     s->decl = &v;
     v.sym = s;
     if (v.type->is_void()) { err(v.loc, "a variable cannot be void"); s->type = v.type = TypeTable::error(); }
@@ -974,8 +1072,13 @@ class Checker {
         err(init->loc, "an array or struct is initialised with a list in braces");
         return;
       }
-      size_t n = t->is_array() ? t->count : t->sdef->fields.size();
-      if (init->args.size() > n) err(init->args[n]->loc, "too many initializers (" + std::to_string(n) + " expected)");
+      bool is_union = t->is_struct() && t->sdef->is_union;
+      // C89: a union's initializer sets its first member.
+      size_t n = t->is_array() ? t->count : is_union ? std::min<size_t>(1, t->sdef->fields.size()) : t->sdef->fields.size();
+      if (init->args.size() > n) {
+        if (is_union) err(init->args[n]->loc, "a union is initialised through its first member ('" + t->sdef->fields[0]->name + "'): one value");
+        else err(init->args[n]->loc, "too many initializers (" + std::to_string(n) + " expected)");
+      }
       for (size_t i = 0; i < init->args.size() && i < n; ++i) {
         const Type* et = t->is_array() ? t->elem : t->sdef->fields[i]->type;
         initializer(init->args[i], et ? et : TypeTable::error(), plural, need_const, loc);
@@ -1001,6 +1104,9 @@ class Checker {
     s->label = label_for(v.name);
     if (v.is_register) err(v.loc, "a global variable cannot be 'register'");
     if (v.is_extern && v.init) err(v.loc, "an extern variable is loaded by the front end: it cannot have an initializer");
+    if (v.is_visible && v.plural)
+      err(v.loc, "a visible variable is singular (the front end sees ACU memory): drop 'plural', or use 'extern plural' for PE data the front end loads");
+    if (v.is_visible && v.is_static) err(v.loc, "a visible variable cannot be static: the front end finds it by its name");
     initializer(v.init, v.type, v.plural, true, v.loc);
     if (v.is_const && v.type->is_scalar() && v.init && v.init->has_value) {
       s->has_const_value = true;
@@ -1011,6 +1117,7 @@ class Checker {
 
   void local_var(VarDecl& v) {
     if (v.is_extern) err(v.loc, "extern variables are declared at file scope");
+    if (v.is_visible) err(v.loc, "visible variables are declared at file scope (the front end finds globals only)");
     Symbol* s = variable_symbol(v, v.is_static ? Symbol::StaticLocal : Symbol::Local);
     if (v.is_static) {
       s->label = "__st" + std::to_string(s->id) + "_" + v.name;
@@ -1029,6 +1136,14 @@ class Checker {
   }
 
   void declare_function(FuncDecl& f) {
+    // Typedef names in the signature, as far as a signature can use them (numbers or void).
+    bool is_array = false;
+    f.ret = signature_type(f.ret, &is_array);
+    if (is_array) err(f.loc, "a function returns a number or void");
+    for (Param& p : f.params) {
+      p.type = signature_type(p.type, &is_array);
+      if (is_array) err(p.loc, "parameters are numbers (structs and arrays are not passed)");
+    }
     if (!declarable(f.name, f.loc)) return;
     if (f.ret->is_array() || f.ret->is_struct()) err(f.loc, "a function returns a number or void");
     for (const Param& p : f.params) {
@@ -1222,7 +1337,9 @@ class Checker {
     switch (s.kind) {
       case SK::Expr: expr(s.expr); return;
       case SK::Decl:
+        for (EnumDef* e : s.enums) enum_decl(*e);
         for (StructDef* d : s.structs) layout(d);
+        for (TypedefDef* t : s.typedefs) typedef_decl(*t);
         for (auto& v : s.decls) local_var(*v);
         return;
       case SK::Block:

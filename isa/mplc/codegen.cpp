@@ -304,7 +304,7 @@ class Gen {
       i = end;
     }
     if (size > bytes.size()) o += "        .space " + std::to_string(size - bytes.size()) + "\n";
-    if (s.is_extern) o += s.label + ".end:\n";
+    if (s.is_extern || s.is_visible) o += s.label + ".end:\n";  // the front end finds and sizes it
     return o;
   }
 
@@ -608,6 +608,7 @@ class Gen {
   static bool literal_like(const Expr* e) {
     switch (e->kind) {
       case EK::IntLit: case EK::FloatLit: case EK::SizeofType: case EK::SizeofExpr: return true;
+      case EK::Ident: return e->sym && e->sym->kind == Symbol::EnumConst;  // has no storage to load from
       case EK::Cast: return e->implicit && literal_like(e->a.get());
       case EK::Unary: return (e->op == T::Minus || e->op == T::Plus) && literal_like(e->a.get());
       default: return false;
@@ -1824,6 +1825,21 @@ class Gen {
 
   // Element by element; elements without an initializer are zero (C).
   void init_memory(LV& base, const Type* t, Expr* init) {
+    if (t->is_struct() && t->sdef->is_union) {
+      // Zero the whole union through its largest member, then set the first member (C89).
+      const Field* largest = t->sdef->fields.front().get();
+      for (const auto& f : t->sdef->fields)
+        if (f->type->size() > largest->type->size()) largest = f.get();
+      LV all = base;
+      all.type = largest->type;
+      init_memory(all, largest->type, nullptr);
+      Expr* sub = init && init->kind == EK::InitList && !init->args.empty() ? init->args[0].get() : nullptr;
+      if (!sub) return;
+      LV first = base;
+      first.type = t->sdef->fields.front()->type;
+      init_memory(first, first.type, sub);
+      return;
+    }
     if (t->is_array() || t->is_struct()) {
       size_t n = t->is_array() ? t->count : t->sdef->fields.size();
       for (size_t i = 0; i < n; ++i) {

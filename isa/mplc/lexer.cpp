@@ -22,7 +22,8 @@ const std::unordered_map<std::string, T>& keywords() {
       {"break", T::KwBreak},     {"continue", T::KwContinue}, {"return", T::KwReturn},
       {"all", T::KwAll},         {"sizeof", T::KwSizeof},
       {"switch", T::KwSwitch},   {"case", T::KwCase},         {"default", T::KwDefault},
-      {"goto", T::KwGoto},
+      {"goto", T::KwGoto},       {"typedef", T::KwTypedef},   {"enum", T::KwEnum},
+      {"union", T::KwUnion},     {"visible", T::KwVisible},   {"singular", T::KwSingular},
   };
   return k;
 }

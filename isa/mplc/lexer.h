@@ -19,7 +19,7 @@ enum class T : uint8_t {
   KwChar, KwShort, KwInt, KwLong, KwUnsigned, KwSigned, KwFloat, KwDouble, KwVoid, KwStruct,
   KwConst, KwVolatile, KwRegister, KwExtern, KwStatic, KwPlural, KwIf, KwElse, KwWhile, KwDo,
   KwFor, KwBreak, KwContinue, KwReturn, KwAll, KwSizeof,
-  KwSwitch, KwCase, KwDefault, KwGoto,
+  KwSwitch, KwCase, KwDefault, KwGoto, KwTypedef, KwEnum, KwUnion, KwVisible, KwSingular,
   // punctuation
   LParen, RParen, LBracket, RBracket, LBrace, RBrace, Semi, Comma, Dot, Question, Colon,
   Plus, Minus, Star, Slash, Percent, Amp, Pipe, Caret, Tilde, Bang, Lt, Gt, Assign,

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <map>
+#include <set>
 
 namespace mpsim::mplc {
 
@@ -14,9 +15,11 @@ struct TooDeep {};       // unwinds out of the file: nesting past kMaxNesting
 struct Spec {
   const Type* base = nullptr;
   bool plural = false, is_const = false, is_register = false, is_extern = false, is_static = false;
+  bool singular = false, is_typedef = false, is_visible = false;
   bool any = false;
   Loc loc;
   std::vector<StructDef*> defined;
+  std::vector<EnumDef*> enums;
 };
 
 // Communication names: xnetD, xnetcD, xnetpD (D one of N NE E SE S SW W NW), router, proc.
@@ -94,6 +97,26 @@ class Parser {
     return next();
   }
 
+  // ---------------------------------------------------------------- typedef names
+  // C's grammar needs to know which identifiers name types: the typedef names in scope, each
+  // scope a map (null: an ordinary identifier declared there hides an outer typedef).
+  TypedefDef* typedef_named(const std::string& n) const {
+    for (auto it = typedef_scopes_.rbegin(); it != typedef_scopes_.rend(); ++it) {
+      auto f = it->find(n);
+      if (f != it->end()) return f->second;
+    }
+    return nullptr;
+  }
+  bool is_typedef_name(const Token& t) const { return t.kind == T::Ident && typedef_named(t.text); }
+  void declare_ordinary(const std::string& n) {
+    if (typedef_named(n)) typedef_scopes_.back()[n] = nullptr;
+  }
+  struct TypedefScope {
+    explicit TypedefScope(Parser& p) : p_(p) { p_.typedef_scopes_.emplace_back(); }
+    ~TypedefScope() { p_.typedef_scopes_.pop_back(); }
+    Parser& p_;
+  };
+
   // Error recovery: skip to the end of the statement (a ';' at this brace depth, consumed) or to
   // the '}' that closes the enclosing block (left for the block).
   void sync_stmt() {
@@ -155,17 +178,28 @@ class Parser {
     switch (k) {
       case T::KwChar: case T::KwShort: case T::KwInt: case T::KwLong: case T::KwUnsigned: case T::KwSigned:
       case T::KwFloat: case T::KwDouble: case T::KwVoid: case T::KwStruct: case T::KwConst: case T::KwVolatile:
-      case T::KwRegister: case T::KwExtern: case T::KwStatic: case T::KwPlural:
+      case T::KwRegister: case T::KwExtern: case T::KwStatic: case T::KwPlural: case T::KwSingular:
+      case T::KwTypedef: case T::KwVisible: case T::KwUnion: case T::KwEnum:
         return true;
       default: return false;
     }
   }
+  static bool storage_class(T k) {
+    return k == T::KwRegister || k == T::KwExtern || k == T::KwStatic || k == T::KwTypedef || k == T::KwVisible;
+  }
+  // A declaration starts here: a specifier keyword or a typedef name.
+  bool starts_decl(size_t k = 0) const { return starts_type(peek(k).kind) || is_typedef_name(peek(k)); }
 
   Spec specifiers(bool storage_allowed) {
     Spec s;
     s.loc = peek().loc;
     int n_void = 0, n_char = 0, n_short = 0, n_int = 0, n_long = 0, n_unsigned = 0, n_signed = 0, n_float = 0, n_double = 0;
     const Type* struct_type = nullptr;
+    bool enum_type = false;
+    TypedefDef* tdef = nullptr;
+    auto words_so_far = [&]() {
+      return n_void + n_char + n_short + n_int + n_long + n_unsigned + n_signed + n_float + n_double;
+    };
     for (;;) {
       const Token& t = peek();
       switch (t.kind) {
@@ -181,17 +215,37 @@ class Parser {
         case T::KwConst: s.is_const = true; break;
         case T::KwVolatile: break;  // every access is a real access in this compiler
         case T::KwPlural: s.plural = true; break;
-        case T::KwRegister: case T::KwExtern: case T::KwStatic:
+        case T::KwSingular: s.singular = true; break;  // the default, said explicitly
+        case T::KwRegister: case T::KwExtern: case T::KwStatic: case T::KwTypedef: case T::KwVisible:
           if (!storage_allowed) error(t.loc, token_name(t.kind) + " is not allowed here");
           if (t.kind == T::KwRegister) s.is_register = true;
           if (t.kind == T::KwExtern) s.is_extern = true;
           if (t.kind == T::KwStatic) s.is_static = true;
+          if (t.kind == T::KwTypedef) s.is_typedef = true;
+          if (t.kind == T::KwVisible) s.is_visible = true;
           break;
-        case T::KwStruct: {
-          if (struct_type) error(t.loc, "two struct types in one declaration");
+        case T::KwStruct: case T::KwUnion: {
+          if (struct_type) error(t.loc, "two struct or union types in one declaration");
           struct_type = struct_spec(s);
           s.any = true;
           continue;
+        }
+        case T::KwEnum: {
+          if (enum_type) error(t.loc, "two enum types in one declaration");
+          enum_spec(s);
+          enum_type = true;
+          s.any = true;
+          continue;
+        }
+        case T::Ident: {
+          // A typedef name is a type only where no type has been named yet: in `T T2;` the
+          // second is the declarator (C's rule).
+          TypedefDef* d = typedef_named(t.text);
+          if (!d || tdef || struct_type || enum_type || words_so_far()) goto done;
+          tdef = d;
+          if (d->plural) s.plural = true;
+          if (d->is_const) s.is_const = true;
+          break;
         }
         default: goto done;
       }
@@ -199,10 +253,15 @@ class Parser {
       next();
     }
   done:
-    int words = n_void + n_char + n_short + n_int + n_long + n_unsigned + n_signed + n_float + n_double;
-    if (struct_type) {
-      if (words) error(s.loc, "a struct type cannot be combined with other type names");
-      s.base = struct_type;
+    if (s.plural && s.singular) {
+      if (tdef && tdef->plural) error(s.loc, "'" + tdef->name + "' is a plural type: it cannot be declared singular");
+      else error(s.loc, "'plural' and 'singular' together: a variable lives either on every PE or on the ACU");
+    }
+    int words = words_so_far();
+    if (struct_type || enum_type || tdef) {
+      if (words || (struct_type != nullptr) + enum_type + (tdef != nullptr) > 1)
+        error(s.loc, "a struct, union, enum or typedef name cannot be combined with other type names");
+      s.base = struct_type ? struct_type : enum_type ? TypeTable::scalar(TK::Int) : unit_.types.named(tdef);
       return s;
     }
     if (!s.any) return s;
@@ -229,20 +288,29 @@ class Parser {
     return s;
   }
 
+  // struct or union: the same syntax; a union puts every member at offset 0.
   const Type* struct_spec(Spec& s) {
-    Loc kw = next().loc;  // struct
+    bool is_union = peek().kind == T::KwUnion;
+    const std::string kw = is_union ? "union" : "struct";
+    Loc kw_loc = next().loc;
     std::string tag;
-    Loc tag_loc = kw;
+    Loc tag_loc = kw_loc;
     if (at(T::Ident)) { tag_loc = peek().loc; tag = next().text; }
+    auto same_kind = [&](StructDef* d) {
+      if (d->is_union != is_union)
+        error(tag_loc, "'" + tag + "' is a " + (d->is_union ? "union" : "struct") + ", not a " + kw);
+    };
     if (!at(T::LBrace)) {
-      if (tag.empty()) fail(peek().loc, "expected a struct name or '{' after 'struct'");
+      if (tag.empty()) fail(peek().loc, "expected a " + kw + " name or '{' after '" + kw + "'");
       auto it = tags_.find(tag);
       if (it == tags_.end()) {
         // A reference before the definition: an incomplete type until defined.
         StructDef* def = unit_.types.new_struct(tag, tag_loc);
+        def->is_union = is_union;
         tags_[tag] = def;
         return unit_.types.structure(def);
       }
+      same_kind(it->second);
       return unit_.types.structure(it->second);
     }
     next();  // {
@@ -250,7 +318,8 @@ class Parser {
     if (!tag.empty()) {
       auto it = tags_.find(tag);
       if (it != tags_.end()) {
-        if (it->second->complete || !it->second->fields.empty()) error(tag_loc, "struct '" + tag + "' is defined twice");
+        same_kind(it->second);
+        if (it->second->complete || !it->second->fields.empty()) error(tag_loc, kw + " '" + tag + "' is defined twice");
         else def = it->second;
       }
     }
@@ -258,13 +327,15 @@ class Parser {
       def = unit_.types.new_struct(tag.empty() ? "(anonymous)" : tag, tag_loc);
       if (!tag.empty() && !tags_.count(tag)) tags_[tag] = def;
     }
+    def->is_union = is_union;
     def->loc = tag_loc;
     while (!at(T::RBrace) && !at(T::End)) {
       Nest guard(*this);
       Spec fs = specifiers(false);
       if (!fs.any) fail(peek().loc, "expected a member declaration, found " + found());
-      if (fs.plural) error(fs.loc, "struct members cannot be plural: declare the struct variable plural");
+      if (fs.plural) error(fs.loc, kw + " members cannot be plural: declare the " + kw + " variable plural");
       for (StructDef* d : fs.defined) s.defined.push_back(d);
+      for (EnumDef* e : fs.enums) s.enums.push_back(e);
       do {
         if (at(T::Star)) fail(peek().loc, "pointers are not supported");
         const Token& name = expect(T::Ident, "(a member name)");
@@ -280,12 +351,78 @@ class Parser {
         if (def->find(f->name)) error(f->loc, "member '" + f->name + "' is declared twice");
         def->fields.push_back(std::move(f));
       } while (accept(T::Comma));
-      expect(T::Semi, "after a struct member");
+      expect(T::Semi, ("after a " + kw + " member").c_str());
     }
-    expect(T::RBrace, "to close the struct");
+    expect(T::RBrace, ("to close the " + kw).c_str());
     def->complete = true;
     s.defined.push_back(def);
     return unit_.types.structure(def);
+  }
+
+  // `enum TAG { A, B = 5 }` or `enum TAG`: the type is int; the enumerators are checked (and
+  // their values computed) by the checker, in order.
+  void enum_spec(Spec& s) {
+    Loc kw = next().loc;  // enum
+    std::string tag;
+    Loc tag_loc = kw;
+    if (at(T::Ident)) { tag_loc = peek().loc; tag = next().text; }
+    if (!at(T::LBrace)) {
+      if (tag.empty()) fail(peek().loc, "expected an enum name or '{' after 'enum'");
+      if (!enum_tags_.count(tag)) error(tag_loc, "enum '" + tag + "' is not defined: define it (enum " + tag + " { ... }) before using it");
+      return;
+    }
+    next();  // {
+    if (!tag.empty()) {
+      if (enum_tags_.count(tag)) error(tag_loc, "enum '" + tag + "' is defined twice");
+      enum_tags_.insert(tag);
+    }
+    unit_.enums.push_back(std::make_unique<EnumDef>());
+    EnumDef* def = unit_.enums.back().get();
+    def->name = tag.empty() ? "(anonymous)" : tag;
+    def->loc = tag_loc;
+    while (!at(T::RBrace) && !at(T::End)) {
+      Nest guard(*this);
+      const Token& n = expect(T::Ident, "(an enumerator name)");
+      Enumerator e;
+      e.name = n.text;
+      e.loc = n.loc;
+      if (accept(T::Assign)) e.value = cond_expr();
+      declare_ordinary(e.name);
+      def->items.push_back(std::move(e));
+      if (!accept(T::Comma)) break;
+    }
+    if (def->items.empty()) error(peek().loc, "an enum needs at least one enumerator");
+    expect(T::RBrace, "to close the enum");
+    s.enums.push_back(def);
+  }
+
+  // `typedef SPEC NAME[dims], ...;` after the specifiers: the names become type names in scope.
+  std::vector<TypedefDef*> typedef_declarators(const Spec& s) {
+    if (s.is_extern || s.is_static || s.is_register || s.is_visible)
+      error(s.loc, "'typedef' cannot be combined with a storage class (extern, static, register, visible)");
+    std::vector<TypedefDef*> out;
+    do {
+      if (at(T::Star)) fail(peek().loc, "pointers are not supported");
+      const Token& name = expect(T::Ident, "(the new type's name)");
+      unit_.typedefs.push_back(std::make_unique<TypedefDef>());
+      TypedefDef* d = unit_.typedefs.back().get();
+      d->name = name.text;
+      d->loc = name.loc;
+      d->base = s.base ? s.base : TypeTable::error();
+      d->plural = s.plural;
+      d->is_const = s.is_const;
+      while (accept(T::LBracket)) {
+        if (at(T::RBracket)) fail(peek().loc, "a typedef of an array needs its size");
+        d->dims.push_back(assign_expr());
+        expect(T::RBracket, "to close the array size");
+      }
+      if (at(T::LParen)) fail(peek().loc, "function types cannot be typedef'd: declare the function itself");
+      if (at(T::Assign)) fail(peek().loc, "a typedef names a type: it has no initializer");
+      typedef_scopes_.back()[d->name] = d;
+      out.push_back(d);
+    } while (accept(T::Comma));
+    expect(T::Semi, "after the typedef");
+    return out;
   }
 
   // ---------------------------------------------------------------- declarations
@@ -295,9 +432,15 @@ class Parser {
     if (!s.any) fail(peek().loc, "expected a declaration, found " + found());
     TopDecl td;
     td.structs = s.defined;
-    if (at(T::Semi)) {  // struct definition alone
+    td.enums = s.enums;
+    if (s.is_typedef) {
+      td.typedefs = typedef_declarators(s);
+      unit_.decls.push_back(std::move(td));
+      return;
+    }
+    if (at(T::Semi)) {  // a type definition alone
       next();
-      if (td.structs.empty() && !(s.base && s.base->is_struct())) error(s.loc, "declaration declares nothing");
+      if (td.structs.empty() && td.enums.empty() && !(s.base && s.base->is_struct())) error(s.loc, "declaration declares nothing");
       unit_.decls.push_back(std::move(td));
       return;
     }
@@ -309,7 +452,10 @@ class Parser {
     bool first = true;
     do {
       TopDecl one;
-      if (first) one.structs = std::move(td.structs);
+      if (first) {
+        one.structs = std::move(td.structs);
+        one.enums = std::move(td.enums);
+      }
       first = false;
       one.var = declarator(s);
       unit_.decls.push_back(std::move(one));
@@ -320,6 +466,7 @@ class Parser {
   std::unique_ptr<VarDecl> declarator(const Spec& s) {
     if (at(T::Star)) fail(peek().loc, "pointers are not supported (use arrays and indices)");
     const Token& name = expect(T::Ident, "(a variable name)");
+    declare_ordinary(name.text);
     auto v = std::make_unique<VarDecl>();
     v->name = name.text;
     v->loc = name.loc;
@@ -329,6 +476,7 @@ class Parser {
     v->is_register = s.is_register;
     v->is_extern = s.is_extern;
     v->is_static = s.is_static;
+    v->is_visible = s.is_visible;
     while (accept(T::LBracket)) {
       if (at(T::RBracket)) {
         if (!v->dims.empty()) error(peek().loc, "only the first array dimension may be left out");
@@ -363,13 +511,17 @@ class Parser {
     f->ret = s.base ? s.base : TypeTable::error();
     f->ret_plural = s.plural;
     if (s.is_register) error(s.loc, "a function cannot be 'register'");
+    if (s.is_visible) error(s.loc, "a function cannot be 'visible': visible marks ACU variables the front end reads");
+    TypedefScope params(*this);  // parameter names hide typedef names in the body
     expect(T::LParen);
     if (at(T::KwVoid) && peek(1).kind == T::RParen) { next(); }
     else if (!at(T::RParen)) {
       do {
         Spec ps = specifiers(true);
         if (!ps.any) fail(peek().loc, "expected a parameter type, found " + found());
-        if (ps.is_extern || ps.is_static) error(ps.loc, "a parameter cannot be extern or static");
+        if (ps.is_extern || ps.is_static || ps.is_typedef || ps.is_visible)
+          error(ps.loc, "a parameter cannot be extern, static, typedef or visible");
+        if (!ps.defined.empty() || !ps.enums.empty()) error(ps.loc, "a struct, union or enum cannot be defined in a parameter list: define it before the function");
         Param p;
         p.type = ps.base ? ps.base : TypeTable::error();
         p.plural = ps.plural;
@@ -377,7 +529,11 @@ class Parser {
         p.is_const = ps.is_const;
         p.loc = peek().loc;
         if (at(T::Star)) fail(peek().loc, "pointers are not supported");
-        if (at(T::Ident)) { p.loc = peek().loc; p.name = next().text; }
+        if (at(T::Ident)) {
+          p.loc = peek().loc;
+          p.name = next().text;
+          declare_ordinary(p.name);
+        }
         if (at(T::LBracket)) fail(peek().loc, "array parameters are not supported: use a global array");
         f->params.push_back(std::move(p));
       } while (accept(T::Comma));
@@ -400,6 +556,7 @@ class Parser {
   StmtP block() {
     Nest guard(*this);
     StmtP b = stmt_node(SK::Block, expect(T::LBrace).loc);
+    TypedefScope scope(*this);
     while (!at(T::RBrace) && !at(T::End)) {
       size_t start = pos_;
       try {
@@ -417,9 +574,14 @@ class Parser {
     Spec s = specifiers(true);
     StmtP d = stmt_node(SK::Decl, s.loc);
     d->structs = s.defined;
+    d->enums = s.enums;
+    if (s.is_typedef) {
+      d->typedefs = typedef_declarators(s);
+      return d;
+    }
     if (at(T::Semi)) {
       next();
-      if (d->structs.empty() && !(s.base && s.base->is_struct())) error(s.loc, "declaration declares nothing");
+      if (d->structs.empty() && d->enums.empty() && !(s.base && s.base->is_struct())) error(s.loc, "declaration declares nothing");
       return d;
     }
     do d->decls.push_back(declarator(s));
@@ -463,8 +625,9 @@ class Parser {
       }
       case T::KwFor: {
         StmtP s = stmt_node(SK::For, next().loc);
+        TypedefScope scope(*this);  // the loop's own declaration
         expect(T::LParen, "after 'for'");
-        if (starts_type(peek().kind)) s->init_stmt = declaration_stmt();
+        if (starts_decl()) s->init_stmt = declaration_stmt();
         else {
           if (!at(T::Semi)) s->init_expr = expr();
           expect(T::Semi, "after the loop's initialisation");
@@ -525,7 +688,7 @@ class Parser {
       case T::KwElse: fail(t.loc, "'else' without an 'if'");
       default: break;
     }
-    if (starts_type(t.kind)) return declaration_stmt();
+    if (starts_decl()) return declaration_stmt();
     StmtP s = stmt_node(SK::Expr, t.loc);
     s->expr = expr();
     expect(T::Semi, "after the expression");
@@ -608,16 +771,17 @@ class Parser {
 
   bool at_type_name(size_t k) const {
     T t = peek(k).kind;
-    return starts_type(t) && t != T::KwRegister && t != T::KwExtern && t != T::KwStatic;
+    return (starts_type(t) && !storage_class(t)) || is_typedef_name(peek(k));
   }
 
   // A type name in a cast or sizeof: specifiers, no declarator.
-  const Type* type_name(bool* plural) {
+  const Type* type_name(bool* plural, bool* singular) {
     Spec s = specifiers(false);
-    if (!s.defined.empty()) error(s.loc, "a struct cannot be defined inside a cast or sizeof");
+    if (!s.defined.empty() || !s.enums.empty()) error(s.loc, "a struct, union or enum cannot be defined inside a cast or sizeof");
     if (at(T::Star)) fail(peek().loc, "pointers are not supported");
     if (at(T::LBracket)) fail(peek().loc, "array types are not supported here");
     *plural = s.plural;
+    *singular = s.singular;
     return s.base ? s.base : TypeTable::error();
   }
 
@@ -647,8 +811,8 @@ class Parser {
         if (at(T::LParen) && at_type_name(1)) {
           next();
           ExprP e = node(EK::SizeofType, t.loc);
-          bool pl = false;
-          e->cast_type = type_name(&pl);
+          bool pl = false, sg = false;
+          e->cast_type = type_name(&pl, &sg);
           expect(T::RParen, "to close sizeof");
           return finish(std::move(e));
         }
@@ -660,9 +824,10 @@ class Parser {
         if (at_type_name(1)) {
           next();
           ExprP e = node(EK::Cast, t.loc);
-          bool pl = false;
-          e->cast_type = type_name(&pl);
+          bool pl = false, sg = false;
+          e->cast_type = type_name(&pl, &sg);
           e->cast_plural = pl;
+          e->cast_singular = sg;
           expect(T::RParen, "to close the cast");
           e->a = unary();
           return finish(std::move(e));
@@ -809,7 +974,9 @@ class Parser {
   Diagnostics& diags_;
   size_t pos_ = 0;
   int nest_ = 0;
-  std::map<std::string, StructDef*> tags_;
+  std::map<std::string, StructDef*> tags_;  // struct and union tags (one namespace, as C)
+  std::set<std::string> enum_tags_;
+  std::vector<std::map<std::string, TypedefDef*>> typedef_scopes_{1};  // the file scope first
 };
 
 }  // namespace

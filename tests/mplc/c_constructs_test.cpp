@@ -1,7 +1,9 @@
 // MPL closer to C (issue 13, part 1): switch (singular and plural, fall-through, break,
-// default anywhere), goto in singular control, and the reductions and scans that complete the
-// set. Each program runs at every optimisation level and on a register-starved target, its
-// results checked against the same C on the host; each mistake gets its own message.
+// default anywhere), typedef, enum, union, goto in singular control, `visible` and `singular`,
+// and the reductions and scans that complete the set. Each program runs at every optimisation
+// level and on a register-starved target, its results checked against the same C on the host;
+// each mistake gets its own message.
+#include <cstring>
 
 #include "tests/mplc/mplc_harness.h"
 
@@ -211,6 +213,74 @@ TEST(CConstructs, PluralSwitchCostsOneEnableLevelPerGroup) {
   EXPECT_EQ(enpush, 1u + 4u);    // the switch level and one per group
 }
 
+TEST(CConstructs, TypedefEnumAndUnion) {
+  MplRun r = run_levels(R"(
+    typedef plural int pint;
+    typedef int row[4];
+    typedef struct point { int x, y; } point_t;
+    typedef plural point_t ppoint;
+    typedef unsigned char byte;
+    enum color { RED, GREEN = 5, BLUE, LAST = BLUE * 2 };
+    const int N = LAST;
+    pint grid[N];
+    row table[2] = {{1, 2, 3, 4}, {5, 6, 7, 8}};
+    ppoint pts;
+    union bits { float f; unsigned int u; char c[4]; short h[2]; };
+    plural union bits pu;
+    union bits su = {1.5f};
+    plural unsigned int words[3];
+    plural int out[4];
+    enum color other(enum color c) { return c == RED ? BLUE : RED; }
+    void main() {
+      typedef plural float pfloat;
+      pfloat f = iproc * 0.5f - 3.0f;
+      pu.f = f;                        // a plural union: the same bytes, read as another member
+      words[0] = pu.u;
+      pu.u = iproc * 65537u;
+      words[1] = pu.h[1] * 1000 + pu.c[0];
+      plural union bits local = {2.0f};
+      local.h[0] = iproc;
+      words[2] = local.u;
+      plural byte b = iproc + 250;
+      pts.x = iproc;
+      pts.y = b;
+      int k;
+      for (k = 0; k < N; k++) grid[k] = k * iproc;
+      enum color c = GREEN;
+      c = other(c);
+      out[0] = grid[BLUE] + pts.y;
+      switch (iproc % 7) { case RED: out[1] = 1; break; case GREEN: out[1] = 2; break; case BLUE: out[1] = 3; break; default: out[1] = 0; }
+      out[2] = sizeof(row) + sizeof(point_t) * 100 + sizeof(union bits) * 10000 + sizeof(pint) * 1000000;
+      out[3] = table[1][2];
+      printf("%d %d %d %d %d %x %d\n", RED, GREEN, BLUE, LAST, c, su.u, (int) sizeof(grid));
+    }
+  )");
+  uint32_t su;
+  float onep5 = 1.5f;
+  std::memcpy(&su, &onep5, 4);
+  char buf[128];
+  std::snprintf(buf, sizeof buf, "0 5 6 12 0 %x 48\n", su);
+  EXPECT_EQ(r.console, buf);
+  for (uint32_t p = 0; p < r.npe(); ++p) {
+    float f = float(p) * 0.5f - 3.0f;
+    uint32_t bits;
+    std::memcpy(&bits, &f, 4);
+    EXPECT_EQ(r.plural<uint32_t>("words", 0)[p], bits) << p;
+    uint32_t u = p * 65537u;
+    EXPECT_EQ(r.plural<uint32_t>("words", 1)[p], uint32_t(int16_t(u >> 16) * 1000 + int8_t(uint8_t(u)))) << p;
+    float two = 2.0f;
+    uint32_t lb;
+    std::memcpy(&lb, &two, 4);
+    lb = (lb & 0xffff0000u) | (p & 0xffffu);
+    EXPECT_EQ(r.plural<uint32_t>("words", 2)[p], lb) << p;
+    EXPECT_EQ(r.plural<int32_t>("out", 0)[p], int(6 * p) + int(uint8_t(p + 250))) << p;
+    int m = int(p % 7);
+    EXPECT_EQ(r.plural<int32_t>("out", 1)[p], m == 0 ? 1 : m == 5 ? 2 : m == 6 ? 3 : 0) << p;
+    EXPECT_EQ(r.plural<int32_t>("out", 2)[p], 16 + 8 * 100 + 4 * 10000 + 4 * 1000000) << p;
+    EXPECT_EQ(r.plural<int32_t>("out", 3)[p], 7) << p;
+  }
+}
+
 TEST(CConstructs, GotoInSingularControl) {
   MplRun r = run_levels(R"(
     plural int out;
@@ -249,6 +319,32 @@ TEST(CConstructs, GotoInSingularControl) {
   EXPECT_EQ(r.console, std::to_string(s) + "\n");
   auto out = r.plural<int32_t>("out");
   for (uint32_t p = 0; p < r.npe(); ++p) EXPECT_EQ(out[p], p < 5 ? int(3 * p) : 0) << p;
+}
+
+TEST(CConstructs, VisibleVariablesAreExportedAndSingularIsTheDefault) {
+  MplRun r = run_levels(R"(
+    visible int counter = 5;
+    visible double samples[3] = {1.5, 2.5};
+    singular int plain = 2;
+    singular int twice(singular int x) { return 2 * x; }
+    void main() {
+      singular int local = twice(counter) + plain;
+      samples[2] = local;
+      plural int p = (singular int) 7 + iproc;
+      counter = reduceMax(p);
+      printf("%d %g\n", counter, samples[2]);
+    }
+  )");
+  EXPECT_EQ(r.console, "1030 12\n");
+  // Like extern data: a symbol by its own name in .data and NAME.end after it, for the host.
+  const isa::Program& prog = r.dpu->prog;
+  for (const char* name : {"counter", "samples"}) {
+    ASSERT_TRUE(prog.symbols.count(name) && prog.symbols.count(std::string(name) + ".end")) << name;
+    EXPECT_EQ(prog.symbols.at(name).section, isa::Section::Data) << name;
+  }
+  EXPECT_EQ(prog.symbols.at("samples.end").value - prog.symbols.at("samples").value, 24u);
+  EXPECT_EQ(prog.symbols.at("counter.end").value - prog.symbols.at("counter").value, 4u);
+  EXPECT_FALSE(prog.symbols.count("plain.end"));
 }
 
 TEST(CConstructs, ReductionsAndScansMatchTheHost) {
@@ -362,7 +458,7 @@ TEST(CConstructsErrors, BitwiseReductionsTakeIntegers) {
 
 TEST(CConstructsErrors, SwitchMistakes) {
   expect_error("void main() { int x = 1; switch (x) { case 1: case 1: break; } }", 1, 52, "duplicate case value 1 (first at line 1)");
-  expect_error("const int A = 3;\nvoid main() { switch (2) { case A: case 3: ; } }", 2, 41, "duplicate case value 3");
+  expect_error("enum { A = 3 };\nvoid main() { switch (2) { case A: case 3: ; } }", 2, 41, "duplicate case value 3");
   expect_error("void main() { int x = 1, y = 2; switch (x) { case y: break; } }", 1, 51, "a case label must be an integer constant");
   expect_error("void main() { switch (iproc) { case iproc: break; } }", 1, 37, "a case label must be an integer constant");
   expect_error("void main() { switch (1) { default: break; default: break; } }", 1, 44, "a switch has one default label");
@@ -380,6 +476,28 @@ TEST(CConstructsErrors, SwitchMistakes) {
   expect_error("void main() { continue; }", 1, 15, "'continue' outside a loop");
 }
 
+TEST(CConstructsErrors, TypedefEnumUnionMistakes) {
+  expect_error("typedef plural int pint;\nvoid main() { singular pint x; }", 2, 15, "'pint' is a plural type: it cannot be declared singular");
+  expect_error("void main() { plural singular int x; }", 1, 15, "'plural' and 'singular' together");
+  expect_error("typedef int t;\nvoid main() { int x = t; }", 2, 23, "'t' is a type name, not a value");
+  expect_error("typedef int t;\nint t;\nvoid main() {}", 2, 5, "'t' is already declared in this scope");
+  expect_error("typedef int v[4];\nvoid f(v a) {}\nvoid main() {}", 2, 10, "parameters are numbers");
+  expect_error("typedef int f(int);\nvoid main() {}", 1, 14, "function types cannot be typedef'd");
+  expect_error("typedef int x = 3;\nvoid main() {}", 1, 15, "a typedef names a type: it has no initializer");
+  expect_error("typedef extern int x;\nvoid main() {}", 1, 1, "'typedef' cannot be combined with a storage class");
+  expect_error("typedef int row[];\nvoid main() {}", 1, 17, "a typedef of an array needs its size");
+  expect_error("void main() { enum color c; }", 1, 20, "enum 'color' is not defined");
+  expect_error("enum { A, B = A + 1.5 };\nvoid main() {}", 1, 17, "an enumerator's value must be an integer constant");
+  expect_error("enum { A = 3000000000 };\nvoid main() {}", 1, 12, "enumerator 'A' = 3000000000 does not fit in an int");
+  expect_error("enum { A = 2147483647, B };\nvoid main() {}", 1, 24, "enumerator 'B' would be past the largest int");
+  expect_error("enum { A, B };\nvoid main() { A = 2; }", 2, 15, "the left side of '=' is not a variable");
+  expect_error("enum e { A };\nenum e { B };\nvoid main() {}", 2, 6, "enum 'e' is defined twice");
+  expect_error("enum { };\nvoid main() {}", 1, 8, "an enum needs at least one enumerator");
+  expect_error("union u { int a; };\nvoid main() { struct u x; }", 2, 22, "'u' is a union, not a struct");
+  expect_error("union u { int a; float b; };\nvoid main() { union u x = {1, 2.0}; }", 2, 31, "a union is initialised through its first member ('a'): one value");
+  expect_error("union u { int a; plural int b; };\nvoid main() {}", 1, 18, "union members cannot be plural");
+}
+
 TEST(CConstructsErrors, GotoMistakes) {
   expect_error("void main() { goto nowhere; }", 1, 15, "there is no label 'nowhere' in 'main'");
   expect_error("void main() { a: ; a: ; }", 1, 20, "label 'a' is defined twice in 'main' (first at line 1)");
@@ -390,4 +508,32 @@ TEST(CConstructsErrors, GotoMistakes) {
   expect_error("void main() {\n  switch (iproc) { case 1: goto b; case 2: b: ; }\n}", 2, 28, "would leave a case of the plural switch at line 2");
   expect_error("void main() {\n  all { goto c; }\nc: ;\n}", 2, 9, "would leave the 'all' at line 2");
   expect_error("void main() {\n  switch (iproc) { x: ; case 1: goto x; }\n}", 2, 20, "a label before the first case of a plural switch can never be reached");
+}
+
+TEST(CConstructsErrors, VisibleAndCastMistakes) {
+  expect_error("visible plural int v;\nvoid main() {}", 1, 20, "a visible variable is singular");
+  expect_error("void main() { visible int v; }", 1, 27, "visible variables are declared at file scope");
+  expect_error("static visible int v;\nvoid main() {}", 1, 20, "a visible variable cannot be static");
+  expect_error("visible int f() { return 1; }\nvoid main() {}", 1, 1, "a function cannot be 'visible'");
+  expect_error("void f(visible int a) {}\nvoid main() {}", 1, 8, "a parameter cannot be extern, static, typedef or visible");
+  expect_error("void main() { int s = (singular int) iproc; }", 1, 23, "a cast cannot make a plural value singular");
+}
+
+TEST(CConstructsErrors, CorrectProgramsAroundTheNewConstructsCompileCleanly) {
+  // Typedef names hidden by variables, labels named like typedefs, enumerators in array sizes.
+  std::string text = compile_errors(R"(
+    typedef int T;
+    enum { SIZE = 3 };
+    int a[SIZE * 2];
+    int f(int T) { return T + 1; }
+    void main() {
+      T x = 1;
+      { int T = 2; x += T; }
+      T y[SIZE];
+      y[0] = f(x);
+    T: ;
+      goto T;
+    }
+  )");
+  EXPECT_EQ(text, "");
 }
