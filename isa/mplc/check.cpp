@@ -289,6 +289,7 @@ class Checker {
     for (size_t i = 0; i < dims.size(); ++i) {
       if (dims[i]) counts[i] = dim_value(dims[i], loc);
       else if (init && init->kind == EK::InitList) counts[i] = std::max<uint32_t>(1, uint32_t(init->args.size()));
+      else if (init && init->kind == EK::StrLit) counts[i] = 1;  // the initializer's error says why
       else { err(loc, "an array of unknown size needs an initializer list"); counts[i] = 1; }
     }
     const Type* t = base;
@@ -448,7 +449,10 @@ class Checker {
         }
         x.has_value = true;
         return;
-      case EK::StrLit: err(x.loc, "a string can only be the format of printf or the name of a phase"); return;
+      case EK::StrLit:
+        err(x.loc, "a string literal can only be the format of printf or the name of a phase: there is no string type "
+                   "(keep text in a char array initialised with {'h', 'i', 0})");
+        return;
       case EK::Ident: ident(x); return;
       case EK::Unary: unary(x); return;
       case EK::Binary: binary(x); return;
@@ -1067,6 +1071,10 @@ class Checker {
   void initializer(ExprP& init, const Type* t, bool plural, bool need_const, Loc loc) {
     if (!init || t->is_error()) return;
     if (t->is_array() || t->is_struct()) {
+      if (init->kind == EK::StrLit) {
+        err(init->loc, "an array cannot be initialised from a string literal (there are no strings): list the characters, {'h', 'i', 0}");
+        return;
+      }
       if (init->kind != EK::InitList) {
         expr(init);
         err(init->loc, "an array or struct is initialised with a list in braces");

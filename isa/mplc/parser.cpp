@@ -22,6 +22,12 @@ struct Spec {
   std::vector<EnumDef*> enums;
 };
 
+// The unsupported C constructs, each with the nearest supported form.
+const char* const kNoPointers =
+    "pointers are not supported: use an array and an index; a plural array indexed by a plural int is per-PE indirect access";
+const char* const kNoFunctionPointers =
+    "function pointers are not supported: call functions by name (choose among them with if or switch)";
+
 // Communication names: xnetD, xnetcD, xnetpD (D one of N NE E SE S SW W NW), router, proc.
 bool comm_name(const std::string& s, Net* net, isa::Dir* dir) {
   if (s == "router") { *net = Net::Router; return true; }
@@ -95,6 +101,16 @@ class Parser {
       fail(closer && pos_ > 0 && toks_[pos_ - 1].end.line ? toks_[pos_ - 1].end : peek().loc, msg);
     }
     return next();
+  }
+
+  // A declarator's '*': reported, then skipped, so that the rest of the declaration still parses
+  // and the errors after it are the program's, not echoes of this one. True when there were any:
+  // the declared thing then has an error type, which the checker passes over quietly.
+  bool refuse_pointer_stars() {
+    if (!at(T::Star)) return false;
+    error(peek().loc, kNoPointers);
+    while (accept(T::Star) || accept(T::KwConst) || accept(T::KwVolatile)) {}
+    return true;
   }
 
   // ---------------------------------------------------------------- typedef names
@@ -337,16 +353,22 @@ class Parser {
       for (StructDef* d : fs.defined) s.defined.push_back(d);
       for (EnumDef* e : fs.enums) s.enums.push_back(e);
       do {
-        if (at(T::Star)) fail(peek().loc, "pointers are not supported");
+        bool pointer = refuse_pointer_stars();
+        if (at(T::LParen) && peek(1).kind == T::Star) fail(peek().loc, kNoFunctionPointers);
         const Token& name = expect(T::Ident, "(a member name)");
         auto f = std::make_unique<Field>();
         f->name = name.text;
         f->loc = name.loc;
-        f->base = fs.base ? fs.base : TypeTable::error();
+        f->base = fs.base && !pointer ? fs.base : TypeTable::error();
         while (accept(T::LBracket)) {
           if (at(T::RBracket)) fail(peek().loc, "a struct member needs its array size");
           f->dims.push_back(assign_expr());
           expect(T::RBracket);
+        }
+        if (at(T::Colon)) {
+          error(peek().loc, "bit-fields are not supported: use a whole integer member and masks (m & 7)");
+          next();
+          cond_expr();  // the width: parsed, so that the member list goes on
         }
         if (def->find(f->name)) error(f->loc, "member '" + f->name + "' is declared twice");
         def->fields.push_back(std::move(f));
@@ -402,13 +424,14 @@ class Parser {
       error(s.loc, "'typedef' cannot be combined with a storage class (extern, static, register, visible)");
     std::vector<TypedefDef*> out;
     do {
-      if (at(T::Star)) fail(peek().loc, "pointers are not supported");
+      bool pointer = refuse_pointer_stars();
+      if (at(T::LParen) && peek(1).kind == T::Star) fail(peek().loc, kNoFunctionPointers);
       const Token& name = expect(T::Ident, "(the new type's name)");
       unit_.typedefs.push_back(std::make_unique<TypedefDef>());
       TypedefDef* d = unit_.typedefs.back().get();
       d->name = name.text;
       d->loc = name.loc;
-      d->base = s.base ? s.base : TypeTable::error();
+      d->base = s.base && !pointer ? s.base : TypeTable::error();
       d->plural = s.plural;
       d->is_const = s.is_const;
       while (accept(T::LBracket)) {
@@ -428,6 +451,9 @@ class Parser {
   // ---------------------------------------------------------------- declarations
   void top_decl() {
     if (accept(T::Semi)) return;
+    if (at(T::Ident) && peek(1).kind == T::LParen && !is_typedef_name(peek()))
+      fail(peek().loc, "a function needs its result type (C's implicit int is not supported): write int " + peek().text + "(...) or void " +
+                           peek().text + "(...)");
     Spec s = specifiers(true);
     if (!s.any) fail(peek().loc, "expected a declaration, found " + found());
     TopDecl td;
@@ -464,13 +490,14 @@ class Parser {
   }
 
   std::unique_ptr<VarDecl> declarator(const Spec& s) {
-    if (at(T::Star)) fail(peek().loc, "pointers are not supported (use arrays and indices)");
+    bool pointer = refuse_pointer_stars();
+    if (at(T::LParen) && peek(1).kind == T::Star) fail(peek().loc, kNoFunctionPointers);
     const Token& name = expect(T::Ident, "(a variable name)");
     declare_ordinary(name.text);
     auto v = std::make_unique<VarDecl>();
     v->name = name.text;
     v->loc = name.loc;
-    v->base = s.base ? s.base : TypeTable::error();
+    v->base = s.base && !pointer ? s.base : TypeTable::error();
     v->plural = s.plural;
     v->is_const = s.is_const;
     v->is_register = s.is_register;
@@ -503,6 +530,23 @@ class Parser {
     return finish(std::move(list));
   }
 
+  // After a K&R parameter list's '(': the list, then either ';' (a declaration) or the old-style
+  // parameter declarations and the body, up to the body's closing brace.
+  void skip_old_style_definition() {
+    for (int paren = 1; !at(T::End) && paren > 0; next()) {
+      if (at(T::LParen)) ++paren;
+      else if (at(T::RParen)) --paren;
+    }
+    if (accept(T::Semi)) return;
+    while (!at(T::End) && !at(T::LBrace)) next();
+    for (int depth = 0; !at(T::End);) {
+      if (at(T::LBrace)) ++depth;
+      bool closes = at(T::RBrace) && --depth == 0;
+      next();
+      if (closes) return;
+    }
+  }
+
   std::unique_ptr<FuncDecl> function(const Spec& s) {
     auto f = std::make_unique<FuncDecl>();
     const Token& name = next();
@@ -514,9 +558,15 @@ class Parser {
     if (s.is_visible) error(s.loc, "a function cannot be 'visible': visible marks ACU variables the front end reads");
     TypedefScope params(*this);  // parameter names hide typedef names in the body
     expect(T::LParen);
+    if (at(T::Ident) && !is_typedef_name(peek()) && (peek(1).kind == T::Comma || peek(1).kind == T::RParen)) {
+      error(peek().loc, "K&R-style parameter lists are not supported: give each parameter its type in the list, e.g. int f(int a, int b)");
+      skip_old_style_definition();
+      return nullptr;
+    }
     if (at(T::KwVoid) && peek(1).kind == T::RParen) { next(); }
     else if (!at(T::RParen)) {
       do {
+        if (at(T::Dot) && peek(1).kind == T::Dot) fail(peek().loc, "variadic functions ('...') are not supported: give the function a fixed list of parameters");
         Spec ps = specifiers(true);
         if (!ps.any) fail(peek().loc, "expected a parameter type, found " + found());
         if (ps.is_extern || ps.is_static || ps.is_typedef || ps.is_visible)
@@ -528,7 +578,8 @@ class Parser {
         p.is_register = ps.is_register;
         p.is_const = ps.is_const;
         p.loc = peek().loc;
-        if (at(T::Star)) fail(peek().loc, "pointers are not supported");
+        if (refuse_pointer_stars()) p.type = TypeTable::error();
+        if (at(T::LParen) && peek(1).kind == T::Star) fail(peek().loc, kNoFunctionPointers);
         if (at(T::Ident)) {
           p.loc = peek().loc;
           p.name = next().text;
@@ -663,6 +714,7 @@ class Parser {
       case T::KwCase: {
         StmtP s = stmt_node(SK::Case, next().loc);
         s->expr = cond_expr();
+        if (at(T::Dot) && peek(1).kind == T::Dot) fail(peek().loc, "case ranges ('...') are not supported: write one case label per value");
         expect(T::Colon, "after the case value");
         return s;
       }
@@ -673,6 +725,7 @@ class Parser {
       }
       case T::KwGoto: {
         StmtP s = stmt_node(SK::Goto, next().loc);
+        if (at(T::Star)) fail(peek().loc, "computed goto ('goto *') is not supported: use a switch");
         s->name = expect(T::Ident, "(a label) after 'goto'").text;
         expect(T::Semi, "after the goto");
         return s;
@@ -775,14 +828,30 @@ class Parser {
   }
 
   // A type name in a cast or sizeof: specifiers, no declarator.
-  const Type* type_name(bool* plural, bool* singular) {
+  const Type* type_name(bool cast, bool* plural, bool* singular) {
     Spec s = specifiers(false);
     if (!s.defined.empty() || !s.enums.empty()) error(s.loc, "a struct, union or enum cannot be defined inside a cast or sizeof");
-    if (at(T::Star)) fail(peek().loc, "pointers are not supported");
-    if (at(T::LBracket)) fail(peek().loc, "array types are not supported here");
+    if (at(T::Star)) {
+      error(peek().loc, cast ? "casts to pointer types are not supported (there are no pointers): use an array and an index; "
+                               "a plural array indexed by a plural int is per-PE indirect access"
+                             : kNoPointers);
+      while (accept(T::Star) || accept(T::KwConst) || accept(T::KwVolatile)) {}
+      return TypeTable::error();
+    }
+    if (at(T::LParen) && peek(1).kind == T::Star) fail(peek().loc, kNoFunctionPointers);
+    if (at(T::LBracket)) fail(peek().loc, "array types cannot be written in a cast or sizeof: name it with a typedef, or take sizeof of an array variable");
     *plural = s.plural;
     *singular = s.singular;
     return s.base ? s.base : TypeTable::error();
+  }
+
+  // After an unsupported prefix operator at `at`: its operand, discarded.
+  ExprP refused(Loc at) {
+    next();
+    ExprP operand = unary();
+    ExprP e = node(EK::Error, at);
+    e->a = std::move(operand);
+    return finish(std::move(e));
   }
 
   ExprP unary() {
@@ -804,15 +873,23 @@ class Parser {
         e->a = unary();
         return finish(std::move(e));
       }
-      case T::Amp: fail(t.loc, "addresses ('&') are not supported: there are no pointers");
-      case T::Star: fail(t.loc, "pointers ('*') are not supported");
+      // Refused, the operand parsed (so that the statement goes on) and the result an error
+      // expression, which the checker passes over quietly.
+      case T::Amp:
+        error(t.loc, "the address operator '&' is not supported (there are no pointers): use the variable itself; "
+                     "a function gives a value back by returning it or through a global");
+        return refused(t.loc);
+      case T::Star:
+        error(t.loc, "pointer dereference '*' is not supported (there are no pointers): use an array and an index (a[i]); "
+                     "a plural array indexed by a plural int is per-PE indirect access");
+        return refused(t.loc);
       case T::KwSizeof: {
         next();
         if (at(T::LParen) && at_type_name(1)) {
           next();
           ExprP e = node(EK::SizeofType, t.loc);
           bool pl = false, sg = false;
-          e->cast_type = type_name(&pl, &sg);
+          e->cast_type = type_name(false, &pl, &sg);
           expect(T::RParen, "to close sizeof");
           return finish(std::move(e));
         }
@@ -825,7 +902,7 @@ class Parser {
           next();
           ExprP e = node(EK::Cast, t.loc);
           bool pl = false, sg = false;
-          e->cast_type = type_name(&pl, &sg);
+          e->cast_type = type_name(true, &pl, &sg);
           e->cast_plural = pl;
           e->cast_singular = sg;
           expect(T::RParen, "to close the cast");
@@ -848,7 +925,7 @@ class Parser {
         ix->b = expr();
         expect(T::RBracket, "to close the index");
         e = finish(std::move(ix));
-      } else if (t.kind == T::Dot) {
+      } else if (t.kind == T::Dot && peek(1).kind != T::Dot) {  // '..' begins '...', never a member
         next();
         ExprP m = node(EK::Member, t.loc);
         m->a = std::move(e);
@@ -857,10 +934,15 @@ class Parser {
         m->loc = n.loc;
         e = finish(std::move(m));
       } else if (t.kind == T::Arrow) {
-        fail(t.loc, "'->' needs pointers, which are not supported");
+        error(t.loc, "'->' is not supported (there are no pointers): use '.' on the struct itself (s.x), or an array of structs and an index (a[i].x)");
+        next();
+        expect(T::Ident, "(a member name) after '->'");
+        ExprP bad = node(EK::Error, t.loc);
+        bad->a = std::move(e);
+        e = finish(std::move(bad));
       } else if (t.kind == T::LParen) {
         next();
-        if (e->kind != EK::Ident) fail(t.loc, "only named functions can be called");
+        if (e->kind != EK::Ident) fail(t.loc, "only named functions can be called (there are no function pointers)");
         ExprP call = node(EK::Call, e->loc);
         call->name = e->name;
         if (!at(T::RParen)) {

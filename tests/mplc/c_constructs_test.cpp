@@ -2,7 +2,7 @@
 // default anywhere), typedef, enum, union, goto in singular control, `visible` and `singular`,
 // and the reductions and scans that complete the set. Each program runs at every optimisation
 // level and on a register-starved target, its results checked against the same C on the host;
-// each mistake gets its own message.
+// each mistake and unsupported construct gets its own message.
 #include <cstring>
 
 #include "tests/mplc/mplc_harness.h"
@@ -472,6 +472,7 @@ TEST(CConstructsErrors, SwitchMistakes) {
   expect_error("void main() { int s; for (s = 0; s < 3; s++) switch (iproc) { case 1: continue; } }", 1, 71,
                "'continue' under a plural condition cannot leave a singular loop");
   expect_error("void main() { switch (1) { case 1 break; } }", 1, 35, "expected ':' after the case value");
+  expect_error("void main() { switch (1) { case 1 ... 3: ; } }", 1, 35, "case ranges ('...') are not supported");
   expect_error("void main() { break; }", 1, 15, "'break' outside a loop or switch");
   expect_error("void main() { continue; }", 1, 15, "'continue' outside a loop");
 }
@@ -508,6 +509,7 @@ TEST(CConstructsErrors, GotoMistakes) {
   expect_error("void main() {\n  switch (iproc) { case 1: goto b; case 2: b: ; }\n}", 2, 28, "would leave a case of the plural switch at line 2");
   expect_error("void main() {\n  all { goto c; }\nc: ;\n}", 2, 9, "would leave the 'all' at line 2");
   expect_error("void main() {\n  switch (iproc) { x: ; case 1: goto x; }\n}", 2, 20, "a label before the first case of a plural switch can never be reached");
+  expect_error("void main() { goto *p; }", 1, 20, "computed goto ('goto *') is not supported");
 }
 
 TEST(CConstructsErrors, VisibleAndCastMistakes) {
@@ -517,6 +519,40 @@ TEST(CConstructsErrors, VisibleAndCastMistakes) {
   expect_error("visible int f() { return 1; }\nvoid main() {}", 1, 1, "a function cannot be 'visible'");
   expect_error("void f(visible int a) {}\nvoid main() {}", 1, 8, "a parameter cannot be extern, static, typedef or visible");
   expect_error("void main() { int s = (singular int) iproc; }", 1, 23, "a cast cannot make a plural value singular");
+}
+
+TEST(CConstructsErrors, UnsupportedConstructsNameTheNearestSupportedForm) {
+  const std::string pointers = "pointers are not supported: use an array and an index; a plural array indexed by a plural int is per-PE indirect access";
+  expect_error("void main() { int *p; }", 1, 19, pointers);
+  expect_error("struct s { int *next; };\nvoid main() {}", 1, 16, pointers);
+  expect_error("void f(int *a) {}\nvoid main() {}", 1, 12, pointers);
+  expect_error("typedef int *ip;\nvoid main() {}", 1, 13, pointers);
+  expect_error("void main() { int n = sizeof(int *); }", 1, 34, pointers);
+  expect_error("void main() { int x; int y = *x; }", 1, 30, "pointer dereference '*' is not supported (there are no pointers): use an array and an index (a[i])");
+  expect_error("void main() { int x; int y = &x; }", 1, 30, "the address operator '&' is not supported (there are no pointers): use the variable itself");
+  expect_error("struct s { int a; };\nvoid main() { struct s v; int y = v->a; }", 2, 36,
+               "'->' is not supported (there are no pointers): use '.' on the struct itself (s.x), or an array of structs and an index (a[i].x)");
+  expect_error("void main() { int x = (int *) 0; }", 1, 28, "casts to pointer types are not supported (there are no pointers): use an array and an index");
+  const std::string fptr = "function pointers are not supported: call functions by name (choose among them with if or switch)";
+  expect_error("void main() { int (*f)(int); }", 1, 19, fptr);
+  expect_error("void g(int (*cb)(int)) {}\nvoid main() {}", 1, 12, fptr);
+  expect_error("typedef int (*fn)(int);\nvoid main() {}", 1, 13, fptr);
+  expect_error("struct s { void (*f)(void); };\nvoid main() {}", 1, 17, fptr);
+  expect_error("int f(int x) { return x; }\nvoid main() { int y = f(2)(3); }", 2, 27, "only named functions can be called (there are no function pointers)");
+  expect_error("int f(a, b) int a; int b; { return a + b; }\nvoid main() {}", 1, 7,
+               "K&R-style parameter lists are not supported: give each parameter its type in the list, e.g. int f(int a, int b)");
+  expect_error("f(int a) { return a; }\nvoid main() {}", 1, 1, "a function needs its result type (C's implicit int is not supported)");
+  expect_error("void f(int a, ...) {}\nvoid main() {}", 1, 15, "variadic functions ('...') are not supported");
+  expect_error("void main() { int n = \"abc\"; }", 1, 23,
+               "a string literal can only be the format of printf or the name of a phase: there is no string type");
+  expect_error("char s[] = \"hi\";\nvoid main() {}", 1, 12, "an array cannot be initialised from a string literal (there are no strings): list the characters, {'h', 'i', 0}");
+  expect_error("struct s { int a : 3; };\nvoid main() {}", 1, 18, "bit-fields are not supported: use a whole integer member and masks");
+  // Parsing goes on within the declaration or statement: what follows is the program's own.
+  std::string text = compile_errors("struct s { int *next; int x : 3; float y; };\nvoid main() { struct s v; v.q = 1; int *p = &v; }\n");
+  size_t errors = 0;
+  for (size_t at = text.find(": error: "); at != std::string::npos; at = text.find(": error: ", at + 1)) ++errors;
+  EXPECT_EQ(errors, 5u) << text;  // the pointer, the bit-field, v.q, the pointer, the '&'
+  EXPECT_NE(text.find("bad.mpl:2:29: error: struct s has no member 'q'"), std::string::npos) << text;
 }
 
 TEST(CConstructsErrors, CorrectProgramsAroundTheNewConstructsCompileCleanly) {
