@@ -75,7 +75,7 @@ std::string compile(const SourceFile& src, const CompileOptions& opt, Diagnostic
 
 // MPL source to a loadable program (compile, then assemble for opt.target). The program's
 // positions name the MPL source; extern and global variables are symbols by their own names
-// (plus NAME.end after each extern, so the front end knows its size).
+// (plus NAME.end after each extern and visible one, so the front end knows its size).
 isa::Program compile_program(const SourceFile& src, const CompileOptions& opt, Diagnostics& diags);
 
 // The annotated listing of `mplc -S`: every source line, then the instructions it became, each
