@@ -26,8 +26,10 @@ const BuiltinInfo kBuiltins[] = {
     {"iproc", Builtin::Iproc}, {"ixproc", Builtin::Ixproc}, {"iyproc", Builtin::Iyproc},
     {"nproc", Builtin::Nproc}, {"nxproc", Builtin::Nxproc}, {"nyproc", Builtin::Nyproc},
     {"reduceAdd", Builtin::ReduceAdd}, {"reduceMax", Builtin::ReduceMax}, {"reduceMin", Builtin::ReduceMin},
-    {"reduceAnd", Builtin::ReduceAnd}, {"reduceOr", Builtin::ReduceOr}, {"globalor", Builtin::GlobalOr},
+    {"reduceAnd", Builtin::ReduceAnd}, {"reduceOr", Builtin::ReduceOr}, {"reduceXor", Builtin::ReduceXor},
+    {"reduceMul", Builtin::ReduceMul}, {"globalor", Builtin::GlobalOr},
     {"scanAdd", Builtin::ScanAdd}, {"scanMax", Builtin::ScanMax}, {"scanMin", Builtin::ScanMin},
+    {"scanAnd", Builtin::ScanAnd}, {"scanOr", Builtin::ScanOr}, {"scanXor", Builtin::ScanXor}, {"scanMul", Builtin::ScanMul},
     {"sqrt", Builtin::Sqrt}, {"floor", Builtin::Floor}, {"ceil", Builtin::Ceil}, {"round", Builtin::Round},
     {"fabs", Builtin::Fabs}, {"abs", Builtin::Abs}, {"min", Builtin::Min}, {"max", Builtin::Max},
     {"sin", Builtin::Sin}, {"cos", Builtin::Cos},
@@ -148,7 +150,9 @@ class Checker {
       if (td.func) declare_function(*td.func);
     // Pass 2: in order, as C reads them.
     for (TopDecl& td : u_.decls) {
+      for (EnumDef* e : td.enums) enum_decl(*e);
       for (StructDef* s : td.structs) layout(s);
+      for (TypedefDef* t : td.typedefs) typedef_decl(*t);
       if (td.var) global_var(*td.var);
       if (td.func && td.func->body) function_body(*td.func);
     }
@@ -225,20 +229,27 @@ class Checker {
   }
 
   // ------------------------------------------------------------------ types and layout
+  // Members in order, each at its alignment; a union's all at 0, its size the largest's.
   void layout(StructDef* s) {
     if (s->laid_out || !s->complete) return;
+    const char* kind = s->is_union ? "union" : "struct";
     uint64_t off = 0;
     uint32_t align = 1;
     for (auto& f : s->fields) {
       f->type = with_dims(f->base, f->dims, nullptr, f->loc);
-      if (f->type->is_void()) { err(f->loc, "a struct member cannot be void"); f->type = TypeTable::error(); }
+      if (f->type->is_void()) { err(f->loc, std::string("a ") + kind + " member cannot be void"); f->type = TypeTable::error(); }
       if (f->type->is_struct() && f->type->size() == 0) { err(f->loc, "member '" + f->name + "' has an incomplete struct type"); f->type = TypeTable::error(); }
       uint32_t a = std::max<uint32_t>(1, f->type->align());
-      off = (off + a - 1) / a * a;
-      f->offset = uint32_t(off);
-      off += f->type->size();
+      if (s->is_union) {
+        f->offset = 0;
+        off = std::max<uint64_t>(off, f->type->size());
+      } else {
+        off = (off + a - 1) / a * a;
+        f->offset = uint32_t(off);
+        off += f->type->size();
+      }
       align = std::max(align, a);
-      if (off > kMaxObjectBytes) { err(f->loc, "struct '" + s->name + "' is too large"); off = 0; break; }
+      if (off > kMaxObjectBytes) { err(f->loc, std::string(kind) + " '" + s->name + "' is too large"); off = 0; break; }
     }
     off = (off + align - 1) / align * align;
     if (off == 0) { off = align; }  // an empty struct still occupies memory
@@ -263,6 +274,7 @@ class Checker {
   }
 
   const Type* with_dims(const Type* base, std::vector<ExprP>& dims, const Expr* init, Loc loc) {
+    base = resolved(base);
     if (base->is_error()) {
       for (auto& d : dims) if (d) expr(d);
       return base;
@@ -277,6 +289,7 @@ class Checker {
     for (size_t i = 0; i < dims.size(); ++i) {
       if (dims[i]) counts[i] = dim_value(dims[i], loc);
       else if (init && init->kind == EK::InitList) counts[i] = std::max<uint32_t>(1, uint32_t(init->args.size()));
+      else if (init && init->kind == EK::StrLit) counts[i] = 1;  // the initializer's error says why
       else { err(loc, "an array of unknown size needs an initializer list"); counts[i] = 1; }
     }
     const Type* t = base;
@@ -286,6 +299,77 @@ class Checker {
       t = u_.types.array(t, counts[i]);
     }
     return t;
+  }
+
+  // ------------------------------------------------------------------ typedefs and enums
+  // The type a typedef name stands for (computed once, where the typedef is checked: its array
+  // sizes are constants of that scope).
+  const Type* resolved(const Type* t) {
+    if (!t || t->kind != TK::Named) return t;
+    return typedef_type(*t->tdef);
+  }
+  const Type* typedef_type(TypedefDef& d) {
+    if (d.type) return d.type;
+    if (d.resolving) return TypeTable::error();  // cannot happen: a typedef names earlier types only
+    d.resolving = true;
+    // Without dimensions it may name a struct still incomplete here (typedef struct node node_t;).
+    d.type = d.dims.empty() ? resolved(d.base) : with_dims(d.base, d.dims, nullptr, d.loc);
+    d.resolving = false;
+    return d.type;
+  }
+  // Pass 1 (signatures, before any typedef is checked): the type a typedef chain ends in, and
+  // whether a link adds array dimensions (an array type, which no signature may hold).
+  static const Type* signature_type(const Type* t, bool* is_array) {
+    *is_array = false;
+    while (t && t->kind == TK::Named) {
+      if (!t->tdef->dims.empty()) { *is_array = true; return TypeTable::error(); }
+      t = t->tdef->base;
+    }
+    return t;
+  }
+
+  void typedef_decl(TypedefDef& d) {
+    const Type* t = typedef_type(d);
+    Symbol* s = new_symbol(Symbol::Typedef, d.name, d.loc);
+    s->type = t;
+    s->plural = d.plural;
+    if (declarable(d.name, d.loc)) bind(s);
+  }
+
+  // Enumerators: int constants, each one more than the last unless given a value.
+  void enum_decl(EnumDef& e) {
+    int64_t next = 0;
+    bool past_int = false;  // the previous value was INT_MAX: an implicit next one overflows
+    for (Enumerator& it : e.items) {
+      int64_t v = next;
+      if (it.value) {
+        expr(it.value);
+        const Expr& x = *it.value;
+        if (!x.type->is_error()) {
+          if (!x.type->is_integer() || !x.has_value) {
+            err(x.loc, "an enumerator's value must be an integer constant");
+          } else {
+            v = fold::as_int64(x.value, x.type->storage());
+            if (x.type->is_unsigned() && x.type->size() == 8 && v < 0) v = INT64_MAX;  // huge: reported below
+            if (v < INT32_MIN || v > INT32_MAX) {
+              err(x.loc, "enumerator '" + it.name + "' = " + std::to_string(v) + " does not fit in an int");
+              v = 0;
+            }
+          }
+        }
+      } else if (past_int) {
+        err(it.loc, "enumerator '" + it.name + "' would be past the largest int: give it a value");
+      }
+      Symbol* s = new_symbol(Symbol::EnumConst, it.name, it.loc);
+      s->scope = fn_ ? Symbol::Local : Symbol::Global;
+      s->type = T_(TK::Int);
+      s->is_const = true;
+      s->has_const_value = true;
+      s->const_value = fold::convert(v, DataType::I64, DataType::I32);
+      if (declarable(it.name, it.loc)) bind(s);
+      past_int = v == INT32_MAX;
+      next = past_int ? v : v + 1;
+    }
   }
 
   // ------------------------------------------------------------------ conversions
@@ -365,7 +449,10 @@ class Checker {
         }
         x.has_value = true;
         return;
-      case EK::StrLit: err(x.loc, "a string can only be the format of printf or the name of a phase"); return;
+      case EK::StrLit:
+        err(x.loc, "a string literal can only be the format of printf or the name of a phase: there is no string type "
+                   "(keep text in a char array initialised with {'h', 'i', 0})");
+        return;
       case EK::Ident: ident(x); return;
       case EK::Unary: unary(x); return;
       case EK::Binary: binary(x); return;
@@ -387,6 +474,7 @@ class Checker {
         return;
       case EK::SizeofType:
       case EK::SizeofExpr: {
+        if (x.kind == EK::SizeofType) x.cast_type = resolved(x.cast_type);
         const Type* t = x.cast_type;
         if (x.kind == EK::SizeofExpr) {
           // The operand is not evaluated (C); its uses must not count for the allocator.
@@ -424,7 +512,17 @@ class Checker {
       return;
     }
     if (s->kind == Symbol::Func) { err(x.loc, "'" + x.name + "' is a function: call it"); return; }
+    if (s->kind == Symbol::Typedef) {
+      err(x.loc, "'" + x.name + "' is a type name, not a value: declare a variable of it, or use it in a cast or sizeof");
+      return;
+    }
     x.sym = s;
+    if (s->kind == Symbol::EnumConst) {  // a constant: no storage, no register weight
+      x.type = s->type;
+      x.has_value = true;
+      x.value = s->const_value;
+      return;
+    }
     x.type = s->type;
     x.plural = s->plural;
     x.lvalue = true;
@@ -647,8 +745,13 @@ class Checker {
   }
 
   void cast(Expr& x) {
+    x.cast_type = resolved(x.cast_type);
     expr(x.a);
     if (x.a->type->is_error() || x.cast_type->is_error()) return;
+    if (x.cast_singular && x.a->plural) {
+      err(x.loc, "a cast cannot make a plural value singular: reduce it (reduceAdd, reduceMax, ...) or read one PE with proc[]");
+      return;
+    }
     if (x.cast_type->is_void()) { x.type = x.cast_type; x.plural = x.a->plural; return; }
     if (!x.cast_type->is_scalar()) { err(x.loc, "a cast converts to a number type, not " + x.cast_type->name()); return; }
     if (!need_scalar(x.a, "a cast")) return;
@@ -860,16 +963,20 @@ class Checker {
         x.type = T_(TK::Double);
         return;
       case Builtin::ReduceAdd: case Builtin::ReduceMax: case Builtin::ReduceMin: case Builtin::ReduceAnd:
-      case Builtin::ReduceOr: case Builtin::GlobalOr: {
+      case Builtin::ReduceOr: case Builtin::ReduceXor: case Builtin::ReduceMul: case Builtin::GlobalOr: {
         if (!arity(x, 1, 1) || !need_scalar(x.args[0], x.name.c_str())) return;
-        if ((b == Builtin::ReduceAnd || b == Builtin::ReduceOr) && !need_integer(x.args[0], x.name.c_str())) return;
+        bool bitwise = b == Builtin::ReduceAnd || b == Builtin::ReduceOr || b == Builtin::ReduceXor;
+        if (bitwise && !need_integer(x.args[0], x.name.c_str())) return;
         if (b == Builtin::GlobalOr) { x.type = T_(TK::Int); return; }
         x.type = promote(x.args[0]->type);
         coerce(x.args[0], x.type);
         return;
       }
-      case Builtin::ScanAdd: case Builtin::ScanMax: case Builtin::ScanMin: {
+      case Builtin::ScanAdd: case Builtin::ScanMax: case Builtin::ScanMin: case Builtin::ScanAnd: case Builtin::ScanOr:
+      case Builtin::ScanXor: case Builtin::ScanMul: {
         if (!arity(x, 1, 2) || !need_scalar(x.args[0], x.name.c_str())) return;
+        bool bitwise = b == Builtin::ScanAnd || b == Builtin::ScanOr || b == Builtin::ScanXor;
+        if (bitwise && !need_integer(x.args[0], x.name.c_str())) return;
         if (x.args.size() == 2 && !need_scalar(x.args[1], "a scan's segment flag")) return;
         x.type = promote(x.args[0]->type);
         coerce(x.args[0], x.type);
@@ -946,6 +1053,7 @@ class Checker {
     s->is_const = v.is_const;
     s->is_register = v.is_register;
     s->is_extern = v.is_extern;
+    s->is_visible = v.is_visible;
     s->decl = &v;
     v.sym = s;
     if (v.type->is_void()) { err(v.loc, "a variable cannot be void"); s->type = v.type = TypeTable::error(); }
@@ -965,13 +1073,22 @@ class Checker {
   void initializer(ExprP& init, const Type* t, bool plural, bool need_const, Loc loc) {
     if (!init || t->is_error()) return;
     if (t->is_array() || t->is_struct()) {
+      if (init->kind == EK::StrLit) {
+        err(init->loc, "an array cannot be initialised from a string literal (there are no strings): list the characters, {'h', 'i', 0}");
+        return;
+      }
       if (init->kind != EK::InitList) {
         expr(init);
         err(init->loc, "an array or struct is initialised with a list in braces");
         return;
       }
-      size_t n = t->is_array() ? t->count : t->sdef->fields.size();
-      if (init->args.size() > n) err(init->args[n]->loc, "too many initializers (" + std::to_string(n) + " expected)");
+      bool is_union = t->is_struct() && t->sdef->is_union;
+      // C89: a union's initializer sets its first member.
+      size_t n = t->is_array() ? t->count : is_union ? std::min<size_t>(1, t->sdef->fields.size()) : t->sdef->fields.size();
+      if (init->args.size() > n) {
+        if (is_union) err(init->args[n]->loc, "a union is initialised through its first member ('" + t->sdef->fields[0]->name + "'): one value");
+        else err(init->args[n]->loc, "too many initializers (" + std::to_string(n) + " expected)");
+      }
       for (size_t i = 0; i < init->args.size() && i < n; ++i) {
         const Type* et = t->is_array() ? t->elem : t->sdef->fields[i]->type;
         initializer(init->args[i], et ? et : TypeTable::error(), plural, need_const, loc);
@@ -997,6 +1114,9 @@ class Checker {
     s->label = label_for(v.name);
     if (v.is_register) err(v.loc, "a global variable cannot be 'register'");
     if (v.is_extern && v.init) err(v.loc, "an extern variable is loaded by the front end: it cannot have an initializer");
+    if (v.is_visible && v.plural)
+      err(v.loc, "a visible variable is singular (the front end sees ACU memory): drop 'plural', or use 'extern plural' for PE data the front end loads");
+    if (v.is_visible && v.is_static) err(v.loc, "a visible variable cannot be static: the front end finds it by its name");
     initializer(v.init, v.type, v.plural, true, v.loc);
     if (v.is_const && v.type->is_scalar() && v.init && v.init->has_value) {
       s->has_const_value = true;
@@ -1007,6 +1127,7 @@ class Checker {
 
   void local_var(VarDecl& v) {
     if (v.is_extern) err(v.loc, "extern variables are declared at file scope");
+    if (v.is_visible) err(v.loc, "visible variables are declared at file scope (the front end finds globals only)");
     Symbol* s = variable_symbol(v, v.is_static ? Symbol::StaticLocal : Symbol::Local);
     if (v.is_static) {
       s->label = "__st" + std::to_string(s->id) + "_" + v.name;
@@ -1025,6 +1146,14 @@ class Checker {
   }
 
   void declare_function(FuncDecl& f) {
+    // Typedef names in the signature, as far as a signature can use them (numbers or void).
+    bool is_array = false;
+    f.ret = signature_type(f.ret, &is_array);
+    if (is_array) err(f.loc, "a function returns a number or void");
+    for (Param& p : f.params) {
+      p.type = signature_type(p.type, &is_array);
+      if (is_array) err(p.loc, "parameters are numbers (structs and arrays are not passed)");
+    }
     if (!declarable(f.name, f.loc)) return;
     if (f.ret->is_array() || f.ret->is_struct()) err(f.loc, "a function returns a number or void");
     for (const Param& p : f.params) {
@@ -1065,6 +1194,9 @@ class Checker {
     plural_depth_ = 0;
     loop_depth_ = 0;
     loops_.clear();
+    regions_.clear();
+    labels_.clear();
+    gotos_.clear();
     scopes_.emplace_back();
     for (Param& p : f.params) {
       if (p.name.empty()) { err(p.loc, "a parameter needs a name in a function definition"); continue; }
@@ -1079,8 +1211,120 @@ class Checker {
       if (declarable(p.name, p.loc)) bind(s);
     }
     for (StmtP& s : f.body->stmts) stmt(s);
+    resolve_gotos(f);
     scopes_.pop_back();
     fn_ = nullptr;
+  }
+
+  // ------------------------------------------------------------------ goto
+  // A goto is a singular branch: it may not cross the boundary of plural control (a plural if
+  // arm, loop, switch case or `all`), whose enable-stack level it would skip pushing or popping.
+  void resolve_gotos(FuncDecl& f) {
+    auto where = [](const auto& r) { return std::string(r.what) + " at line " + std::to_string(r.loc.line); };
+    for (const auto& g : gotos_) {
+      Stmt& s = *g.stmt;
+      auto it = labels_.find(s.name);
+      if (it == labels_.end()) {
+        err(s.loc, "there is no label '" + s.name + "' in '" + f.name + "'");
+        continue;
+      }
+      s.target = it->second.stmt;
+      const auto& from = g.regions;
+      const auto& to = it->second.regions;
+      size_t common = 0;
+      while (common < from.size() && common < to.size() && from[common].id == to[common].id) ++common;
+      const char* why = " (the enable stack would be left inconsistent): restructure with break or continue, or set a flag and test it";
+      if (common < from.size())
+        err(s.loc, "goto '" + s.name + "' would leave " + where(from[common]) + why);
+      else if (common < to.size())
+        err(s.loc, "goto '" + s.name + "' would jump into " + where(to[common]) + why);
+    }
+  }
+
+  void enter_region(const char* what, Loc loc) { regions_.push_back({++region_ids_, what, loc}); }
+  void leave_region() { regions_.pop_back(); }
+
+  // ------------------------------------------------------------------ switch
+  // The body's statements in order: case and default labels open groups (a run of labels is
+  // one group); a plural switch's groups are regions of plural control each.
+  void switch_stmt(Stmt& s) {
+    expr(s.expr);
+    const Type* t = TypeTable::error();
+    if (!s.expr->type->is_error() && need_integer(s.expr, "a switch")) {
+      t = promote(s.expr->type);
+      coerce(s.expr, t);
+    }
+    s.plural = s.expr->plural;
+    if (!s.body || s.body->kind != SK::Block) {
+      err(s.body ? s.body->loc : s.loc, "the body of a switch is a block in braces: switch (x) { case 1: ... }");
+      stmt(s.body);
+      return;
+    }
+    StackEntry body_entry(*this, s.body.get());
+    loops_.push_back({&s, plural_depth_ + (s.plural ? 1 : 0), true});
+    plural_depth_ += s.plural;
+    ++switch_depth_;
+    scopes_.emplace_back();
+    if (s.plural) enter_region("the plural switch", s.loc);  // before the first label
+    std::map<int64_t, Stmt*> seen;
+    bool after_label = false, any_label = false;
+    for (StmtP& c : s.body->stmts) {
+      if (c->kind == SK::Case || c->kind == SK::Default) {
+        if (!after_label) {
+          ++s.groups;
+          if (s.plural) {
+            leave_region();
+            enter_region(c->kind == SK::Case ? "a case of the plural switch" : "the default of the plural switch", c->loc);
+          }
+        }
+        c->group = s.groups - 1;
+        after_label = any_label = true;
+        if (c->kind == SK::Case) case_label(*c, s, t, seen);
+        else if (s.default_label) err(c->loc, "a switch has one default label (the first is at line " + std::to_string(s.default_label->loc.line) + ")");
+        else s.default_label = c.get();
+        continue;
+      }
+      after_label = false;
+      stmt(c);
+      if (!any_label && c->kind != SK::Empty && c->kind != SK::Decl) {
+        if (s.plural && c->has_label) err(c->loc, "a label before the first case of a plural switch can never be reached");
+        else if (!c->has_label) warn(c->loc, "this statement is before the first case label: it never runs");
+      }
+    }
+    if (s.plural) leave_region();
+    scopes_.pop_back();
+    --switch_depth_;
+    plural_depth_ -= s.plural;
+    loops_.pop_back();
+    if (s.plural && fn_) {
+      // Where each PE enters the body, computed once from the value: a hidden plural int the
+      // register allocator may keep in a register (it is read at every group).
+      Symbol* g = new_symbol(Symbol::Var, "__switch", s.loc);
+      g->scope = Symbol::Local;
+      g->type = T_(TK::Int);
+      g->plural = true;
+      g->weight = (s.groups + 1) * std::pow(kLoopWeight, std::min(loop_depth_, kMaxWeightedDepth));
+      fn_->locals.push_back(g);
+      s.entry_group = g;
+    }
+  }
+
+  void case_label(Stmt& c, Stmt& sw, const Type* t, std::map<int64_t, Stmt*>& seen) {
+    expr(c.expr);
+    const Expr& v = *c.expr;
+    if (v.type->is_error() || t->is_error()) return;
+    if (!v.type->is_integer() || !v.has_value) {
+      err(v.loc, "a case label must be an integer constant (a literal, an enumerator, a const int, or an expression of them)");
+      return;
+    }
+    int64_t raw = fold::convert(v.value, v.type->storage(), t->storage());  // C converts it to the switch's type
+    auto [it, fresh] = seen.emplace(raw, &c);
+    if (!fresh) {
+      err(v.loc, "duplicate case value " + std::to_string(fold::as_int64(raw, t->storage())) + " (first at line " +
+                     std::to_string(it->second->loc.line) + ")");
+      return;
+    }
+    sw.cases.push_back({raw, &c, c.group});
   }
 
   // ------------------------------------------------------------------ statements
@@ -1089,13 +1333,23 @@ class Checker {
     if (!e->type->is_error()) need_scalar(e, what);
   }
 
+  // The statements being checked, innermost last: a label marks each of them as holding one.
+  struct StackEntry {
+    StackEntry(Checker& c, Stmt* s) : c_(c) { c_.stmt_stack_.push_back(s); }
+    ~StackEntry() { c_.stmt_stack_.pop_back(); }
+    Checker& c_;
+  };
+
   void stmt(StmtP& sp) {
     if (!sp) return;
     Stmt& s = *sp;
+    StackEntry entry(*this, &s);
     switch (s.kind) {
       case SK::Expr: expr(s.expr); return;
       case SK::Decl:
+        for (EnumDef* e : s.enums) enum_decl(*e);
         for (StructDef* d : s.structs) layout(d);
+        for (TypedefDef* t : s.typedefs) typedef_decl(*t);
         for (auto& v : s.decls) local_var(*v);
         return;
       case SK::Block:
@@ -1107,8 +1361,14 @@ class Checker {
         condition(s.expr, "an if condition");
         s.plural = s.expr->plural;
         plural_depth_ += s.plural;
+        if (s.plural) enter_region("the plural if", s.loc);
         stmt(s.body);
+        if (s.plural) {
+          leave_region();
+          enter_region("the else of the plural if", s.loc);
+        }
         stmt(s.else_body);
+        if (s.plural) leave_region();
         plural_depth_ -= s.plural;
         return;
       }
@@ -1120,8 +1380,10 @@ class Checker {
         if (s.expr) condition(s.expr, "a loop condition");
         s.plural = s.expr && s.expr->plural;
         plural_depth_ += s.plural;
-        loops_.push_back({&s, plural_depth_});
+        loops_.push_back({&s, plural_depth_, false});
+        if (s.plural) enter_region(s.kind == SK::For ? "the plural for loop" : s.kind == SK::While ? "the plural while loop" : "the plural do loop", s.loc);
         stmt(s.body);
+        if (s.plural) leave_region();
         loops_.pop_back();
         if (s.step) expr(s.step);
         plural_depth_ -= s.plural;
@@ -1130,14 +1392,24 @@ class Checker {
         return;
       }
       case SK::Break: case SK::Continue: {
-        const char* what = s.kind == SK::Break ? "break" : "continue";
-        if (loops_.empty()) { err(s.loc, std::string("'") + what + "' outside a loop"); return; }
-        Stmt* loop = loops_.back().loop;
+        // break leaves the innermost loop or switch, continue the innermost loop.
+        bool is_break = s.kind == SK::Break;
+        const LoopCtx* ctx = nullptr;
+        for (auto it = loops_.rbegin(); it != loops_.rend() && !ctx; ++it)
+          if (is_break || !it->is_switch) ctx = &*it;
+        if (!ctx) { err(s.loc, is_break ? "'break' outside a loop or switch" : "'continue' outside a loop"); return; }
+        Stmt* loop = ctx->loop;
         s.target = loop;
-        s.under_plural = plural_depth_ > loops_.back().plural_depth;
-        if (!loop->plural && s.under_plural)
-          err(s.loc, std::string("'") + what + "' under a plural condition cannot leave a singular loop (the ACU cannot branch on a plural value): make the loop's condition plural");
-        if (s.kind == SK::Continue) loop->uses_continue = true;
+        s.under_plural = plural_depth_ > ctx->plural_depth;
+        if (!loop->plural && s.under_plural) {
+          if (ctx->is_switch)
+            err(s.loc, "'break' under a plural condition cannot leave a singular switch (the ACU cannot branch on a plural value): "
+                       "make the switch's value plural, or use if/else");
+          else
+            err(s.loc, std::string("'") + (is_break ? "break" : "continue") +
+                           "' under a plural condition cannot leave a singular loop (the ACU cannot branch on a plural value): make the loop's condition plural");
+        }
+        if (!is_break) loop->uses_continue = true;
         return;
       }
       case SK::Return: {
@@ -1162,7 +1434,26 @@ class Checker {
         return;
       }
       case SK::All:
+        enter_region("the 'all'", s.loc);
         stmt(s.body);
+        leave_region();
+        return;
+      case SK::Switch: switch_stmt(s); return;
+      case SK::Case: case SK::Default:
+        err(s.loc, switch_depth_ ? std::string("a ") + (s.kind == SK::Case ? "case" : "default") +
+                                       " label must stand directly in its switch's braces, not inside another statement"
+                                 : std::string("'") + (s.kind == SK::Case ? "case" : "default") + "' outside a switch");
+        return;
+      case SK::Label: {
+        for (Stmt* st : stmt_stack_) st->has_label = true;
+        auto [it, fresh] = labels_.emplace(s.name, LabelInfo{&s, regions_});
+        if (!fresh)
+          err(s.loc, "label '" + s.name + "' is defined twice in '" + (fn_ ? fn_->name : std::string("?")) + "' (first at line " +
+                         std::to_string(it->second.stmt->loc.line) + ")");
+        return;
+      }
+      case SK::Goto:
+        if (fn_) gotos_.push_back({&s, regions_});
         return;
       case SK::Empty: case SK::Error: return;
     }
@@ -1183,10 +1474,31 @@ class Checker {
   int loop_depth_ = 0;
   double weight_scale_ = 1;
   struct LoopCtx {
-    Stmt* loop;
+    Stmt* loop;        // a loop or a switch
     int plural_depth;  // plural nesting inside the loop's body
+    bool is_switch;
   };
   std::vector<LoopCtx> loops_;
+  int switch_depth_ = 0;
+  // Plural control around the statement being checked, outermost first (goto may not cross it).
+  struct Region {
+    int id;
+    const char* what;
+    Loc loc;
+  };
+  std::vector<Region> regions_;
+  int region_ids_ = 0;
+  struct LabelInfo {
+    Stmt* stmt;
+    std::vector<Region> regions;
+  };
+  std::map<std::string, LabelInfo> labels_;  // this function's
+  struct GotoUse {
+    Stmt* stmt;
+    std::vector<Region> regions;
+  };
+  std::vector<GotoUse> gotos_;
+  std::vector<Stmt*> stmt_stack_;
 };
 
 }  // namespace

@@ -320,7 +320,7 @@ class Gen {
       i = end;
     }
     if (size > bytes.size()) o += "        .space " + std::to_string(size - bytes.size()) + "\n";
-    if (s.is_extern) o += s.label + ".end:\n";
+    if (s.is_extern || s.is_visible) o += s.label + ".end:\n";  // the front end finds and sizes it
     return o;
   }
 
@@ -624,6 +624,7 @@ class Gen {
   static bool literal_like(const Expr* e) {
     switch (e->kind) {
       case EK::IntLit: case EK::FloatLit: case EK::SizeofType: case EK::SizeofExpr: return true;
+      case EK::Ident: return e->sym && e->sym->kind == Symbol::EnumConst;  // has no storage to load from
       case EK::Cast: return e->implicit && literal_like(e->a.get());
       case EK::Unary: return (e->op == T::Minus || e->op == T::Plus) && literal_like(e->a.get());
       default: return false;
@@ -1367,9 +1368,9 @@ class Gen {
     DataType dt = e->type->is_scalar() ? e->type->storage() : DataType::I32;
     switch (b) {
       case Builtin::ReduceAdd: case Builtin::ReduceMax: case Builtin::ReduceMin: case Builtin::ReduceAnd:
-      case Builtin::ReduceOr: {
+      case Builtin::ReduceOr: case Builtin::ReduceXor: case Builtin::ReduceMul: {
         const char* op = b == Builtin::ReduceAdd ? "add" : b == Builtin::ReduceMax ? "max" : b == Builtin::ReduceMin ? "min"
-                       : b == Builtin::ReduceAnd ? "and" : "or";
+                       : b == Builtin::ReduceAnd ? "and" : b == Builtin::ReduceOr ? "or" : b == Builtin::ReduceXor ? "xor" : "mul";
         V v = plural_reg(e->args[0].get());
         std::string rv = R(v);
         release(v);
@@ -1385,8 +1386,10 @@ class Gen {
         ins("sany " + R(d) + ", " + rf);
         return d;
       }
-      case Builtin::ScanAdd: case Builtin::ScanMax: case Builtin::ScanMin: {
-        const char* op = b == Builtin::ScanAdd ? "add" : b == Builtin::ScanMax ? "max" : "min";
+      case Builtin::ScanAdd: case Builtin::ScanMax: case Builtin::ScanMin: case Builtin::ScanAnd: case Builtin::ScanOr:
+      case Builtin::ScanXor: case Builtin::ScanMul: {
+        const char* op = b == Builtin::ScanAdd ? "add" : b == Builtin::ScanMax ? "max" : b == Builtin::ScanMin ? "min"
+                       : b == Builtin::ScanAnd ? "and" : b == Builtin::ScanOr ? "or" : b == Builtin::ScanXor ? "xor" : "mul";
         V v = plural_reg(e->args[0].get());
         V seg;
         if (e->args.size() == 2) seg = eval_flag(e->args[1].get());
@@ -1656,7 +1659,8 @@ class Gen {
   // ======================================================================== statements
   void stmt(Stmt* s) {
     if (!s) return;
-    if (!reachable_ && level_ >= 1) return;  // dead code after a return, break or continue
+    // Dead code after a return, break, continue or goto; a label makes what follows it live.
+    if (!reachable_ && level_ >= 1 && !s->has_label) return;
     note(s->loc);
     switch (s->kind) {
       case SK::Expr: discard(s->expr.get()); break;
@@ -1678,9 +1682,167 @@ class Gen {
         ins("enpop");
         --en_depth_;
         break;
+      case SK::Switch: s->plural ? plural_switch(s) : singular_switch(s); break;
+      case SK::Goto: ins("b " + user_label(s->name)); break;
+      case SK::Label: label(user_label(s->name)); break;
+      case SK::Case: case SK::Default: throw Internal("a case label outside its switch");
       case SK::Empty: case SK::Error: break;
     }
     if (live_temps() != 0) throw Internal("a temporary outlives its statement");
+  }
+
+  // A goto label's assembly label, unique in the program.
+  std::string user_label(const std::string& name) {
+    auto it = user_labels_.find(name);
+    if (it != user_labels_.end()) return it->second;
+    return user_labels_[name] = new_label();
+  }
+
+  // ------------------------------------------------------------------------ switch
+  // A singular switch is a compare chain on the ACU: one scmp.eq and one bnz per label, then a
+  // branch to the default or past the body. The ISA has no indirect branch, so a jump table
+  // would need a new instruction; a chain costs two ACU instructions a label, and the ACU
+  // overlaps them with the array's work.
+  void singular_switch(Stmt* s) {
+    std::map<const Stmt*, std::string> at;
+    for (const CaseLabel& c : s->cases) at[c.at] = new_label();
+    if (s->default_label) at[s->default_label] = new_label();
+    std::string brk = new_label();
+    std::string otherwise = s->default_label ? at[s->default_label] : brk;
+    V v = eval(s->expr.get());
+    if (v.is_imm()) {  // a constant value: straight to its label
+      std::string target = otherwise;
+      for (const CaseLabel& c : s->cases)
+        if (c.value == v.imm) target = at[c.at];
+      ins("b " + target);
+    } else {
+      DataType dt = v.dt;
+      for (const CaseLabel& c : s->cases) {
+        V t = new_temp(RC::S, DataType::I32);
+        std::string rv = R(v);
+        ins("scmp.eq." + tn(dt) + " " + R(t) + ", " + rv + ", " + imm_text(dt, c.value));
+        std::string rt = R(t);
+        release(t);
+        ins("bnz " + rt + ", " + at[c.at]);
+      }
+      release(v);
+      loc_ = s->loc;
+      ins("b " + otherwise);
+    }
+    loops_.push_back({s, false, en_depth_, brk, ""});
+    bool before_first = true;
+    for (StmtP& c : s->body->stmts) {
+      if (c->kind == SK::Case || c->kind == SK::Default) {
+        label(at[c.get()]);
+        before_first = false;
+      } else if (before_first && c->kind == SK::Decl) {
+        allocate_locals(c.get());  // in scope below; its initializer never runs (C)
+      } else {
+        stmt(c.get());
+      }
+    }
+    loops_.pop_back();
+    label(brk);
+  }
+
+  // A plural switch drives the enable stack like an if/else chain that PEs fall through: every
+  // PE computes once the group of statements it enters (its case's, the default's, or past the
+  // last: none), into a hidden plural int. A switch level keeps the PEs that came in; each group
+  // is a level of the PEs whose entry group is at or before it (those that entered earlier and
+  // fell through, and the newcomers), less those a break took out of the switch (enclr clears
+  // them from the group level's saved bits, so they stay out of later groups).
+  void plural_switch(Stmt* s) {
+    Expr group_var;
+    group_var.kind = EK::Ident;
+    group_var.loc = s->loc;
+    group_var.sym = s->entry_group;
+    group_var.type = TypeTable::scalar(TK::Int);
+    group_var.plural = true;
+    local_storage(s->entry_group);
+    {
+      int none = s->default_label ? s->default_label->group : s->groups;
+      V v = in_reg(eval(s->expr.get()), RC::P);
+      DataType dt = v.dt;
+      LV lv = lvalue(&group_var);
+      V g = lv.k == LV::Reg ? fixed(RC::P, lv.reg, DataType::I32) : new_temp(RC::P, DataType::I32);
+      ins("pmov.i32 " + R(g) + ", " + std::to_string(none));
+      for (const CaseLabel& c : s->cases) {
+        V f = new_temp(RC::F, DataType::None);
+        std::string rv = R(v);
+        ins("pcmp.ne." + tn(dt) + " " + R(f) + ", " + rv + ", " + imm_text(dt, c.value));
+        std::string rf = R(f), rg = R(g);
+        release(f);
+        ins("psel.i32 " + rg + ", " + rf + ", " + rg + ", " + std::to_string(c.group));
+      }
+      release(v);
+      store(lv, g);
+      release(g);
+      release(lv);
+    }
+    loc_ = s->loc;
+    ins("enpush");  // the switch level: who came in
+    ++en_depth_;
+    loops_.push_back({s, true, en_depth_, "", ""});
+    int open = -1;  // the group whose level is pushed
+    for (StmtP& c : s->body->stmts) {
+      if (c->kind == SK::Case || c->kind == SK::Default) {
+        if (c->group == open) continue;  // a run of labels: one group
+        loc_ = c->loc;
+        if (open >= 0) {
+          ins("enpop");
+          --en_depth_;
+        }
+        LV lv = lvalue(&group_var);
+        V g = load(lv);
+        release(lv);
+        std::string rg = R(g);
+        release(g);
+        V f = new_temp(RC::F, DataType::None);
+        ins("pcmp.le.i32 " + R(f) + ", " + rg + ", " + std::to_string(c->group));
+        std::string rf = R(f);
+        release(f);
+        ins("enpush " + rf);
+        ++en_depth_;
+        open = c->group;
+        continue;
+      }
+      if (open < 0) {  // before the first label: never runs (C)
+        if (c->kind == SK::Decl) allocate_locals(c.get());
+        continue;
+      }
+      stmt(c.get());
+    }
+    loops_.pop_back();
+    loc_ = s->loc;
+    if (open >= 0) {
+      ins("enpop");
+      --en_depth_;
+    }
+    ins("enpop");
+    --en_depth_;
+  }
+
+  // A local's register or frame slot, given once, where its declaration is generated.
+  void local_storage(Symbol* s) {
+    if (storage_.count(s)) return;
+    Storage st;
+    st.plural = s->plural;
+    auto it = reg_of_.find(s);
+    if (it != reg_of_.end()) {
+      st.k = Storage::Reg;
+      st.reg = it->second;
+    } else {
+      st.k = Storage::Frame;
+      st.off = frame_slot(s->plural, s->type->size(), s->type->align());
+    }
+    storage_[s] = st;
+  }
+
+  // The storage of a declaration's variables without running its initializers (a switch's
+  // declarations before its first label: in scope, never executed).
+  void allocate_locals(Stmt* d) {
+    for (auto& v : d->decls)
+      if (v->sym && v->sym->scope == Symbol::Local && !(level_ >= 1 && v->sym->has_const_value && !v->sym->plural)) local_storage(v->sym);
   }
 
   void declare_local(VarDecl& v) {
@@ -1689,19 +1851,7 @@ class Gen {
     // Every read of a singular constant is folded; a plural one may still be reached through
     // proc[], the X-net or the router, which need it in storage.
     if (level_ >= 1 && s->has_const_value && !s->plural) return;
-    if (!storage_.count(s)) {
-      Storage st;
-      st.plural = s->plural;
-      auto it = reg_of_.find(s);
-      if (it != reg_of_.end()) {
-        st.k = Storage::Reg;
-        st.reg = it->second;
-      } else {
-        st.k = Storage::Frame;
-        st.off = frame_slot(s->plural, s->type->size(), s->type->align());
-      }
-      storage_[s] = st;
-    }
+    local_storage(s);
     if (!v.init) return;
     Expr ident;
     ident.kind = EK::Ident;
@@ -1730,6 +1880,21 @@ class Gen {
 
   // Element by element; elements without an initializer are zero (C).
   void init_memory(LV& base, const Type* t, Expr* init) {
+    if (t->is_struct() && t->sdef->is_union) {
+      // Zero the whole union through its largest member, then set the first member (C89).
+      const Field* largest = t->sdef->fields.front().get();
+      for (const auto& f : t->sdef->fields)
+        if (f->type->size() > largest->type->size()) largest = f.get();
+      LV all = base;
+      all.type = largest->type;
+      init_memory(all, largest->type, nullptr);
+      Expr* sub = init && init->kind == EK::InitList && !init->args.empty() ? init->args[0].get() : nullptr;
+      if (!sub) return;
+      LV first = base;
+      first.type = t->sdef->fields.front()->type;
+      init_memory(first, first.type, sub);
+      return;
+    }
     if (t->is_array() || t->is_struct()) {
       size_t n = t->is_array() ? t->count : t->sdef->fields.size();
       for (size_t i = 0; i < n; ++i) {
@@ -1752,8 +1917,11 @@ class Gen {
     Expr* c = s->expr.get();
     if (level_ >= 1 && c->has_value && c->type->is_scalar()) {
       bool t = fold::truthy(c->value, c->type->storage());
-      stmt(t ? s->body.get() : s->else_body.get());
-      return;
+      Stmt* dropped = t ? s->else_body.get() : s->body.get();
+      if (!dropped || !dropped->has_label) {  // a goto may still reach into the arm not taken
+        stmt(t ? s->body.get() : s->else_body.get());
+        return;
+      }
     }
     if (!s->plural) {
       std::string other = new_label();
@@ -1792,7 +1960,7 @@ class Gen {
     Expr* c = s->expr.get();
     bool constant = c && level_ >= 1 && c->has_value && c->type->is_scalar();
     bool never = constant && !fold::truthy(c->value, c->type->storage());
-    if (never && s->kind != SK::DoWhile) return;
+    if (never && s->kind != SK::DoWhile && !s->has_label) return;
     std::string top = new_label(), cont = new_label(), brk = new_label();
     if (!s->plural) {
       if (s->kind == SK::DoWhile) {
@@ -1806,7 +1974,7 @@ class Gen {
         return;
       }
       label(top);
-      if (c && !constant) branch_if(c, false, brk);
+      if (c && (!constant || never)) branch_if(c, false, brk);  // never: a goto into the body is the only way in
       loops_.push_back({s, false, en_depth_, brk, cont});
       stmt(s->body.get());
       loops_.pop_back();
@@ -1939,6 +2107,7 @@ class Gen {
     fn_ = &f;
     lines_.clear();
     storage_.clear();
+    user_labels_.clear();
     loops_.clear();
     frame_[0] = frame_[1] = 0;
     reachable_ = true;
@@ -2164,6 +2333,7 @@ class Gen {
   uint32_t frame_[2] = {0, 0};  // singular frame (ACU memory), plural frame (PE memory)
   std::map<Symbol*, Storage> storage_;
   std::map<Symbol*, int> reg_of_;
+  std::map<std::string, std::string> user_labels_;  // goto labels
   std::vector<LoopCtx> loops_;
   int en_depth_ = 0;
   bool entry_level_ = false;

@@ -21,6 +21,9 @@ const std::unordered_map<std::string, T>& keywords() {
       {"while", T::KwWhile},     {"do", T::KwDo},             {"for", T::KwFor},
       {"break", T::KwBreak},     {"continue", T::KwContinue}, {"return", T::KwReturn},
       {"all", T::KwAll},         {"sizeof", T::KwSizeof},
+      {"switch", T::KwSwitch},   {"case", T::KwCase},         {"default", T::KwDefault},
+      {"goto", T::KwGoto},       {"typedef", T::KwTypedef},   {"enum", T::KwEnum},
+      {"union", T::KwUnion},     {"visible", T::KwVisible},   {"singular", T::KwSingular},
   };
   return k;
 }
