@@ -84,7 +84,7 @@ void Diagnostics::warning(const SourceFile& f, uint32_t line, uint32_t col, std:
 }
 
 void Diagnostics::error(std::string path, std::string msg) {
-  add({Diagnostic::Error, std::move(path), 0, 0, std::move(msg), ""});
+  add({Diagnostic::Error, std::move(path), 0, 0, std::move(msg), "", ""});
 }
 
 std::string Diagnostics::format() const {

@@ -5,6 +5,12 @@ add_library(mpsim_mplc_front STATIC preprocess.cpp lexer.cpp parser.cpp ast.cpp 
 target_link_libraries(mpsim_mplc_front PUBLIC mpsim_isa Boost::wave Boost::thread Boost::filesystem)
 # <mpl.h> and the other shipped headers, searched last for #include <...>.
 set_source_files_properties(preprocess.cpp PROPERTIES COMPILE_DEFINITIONS "MPSIM_MPL_INCLUDE_DIR=\"${CMAKE_CURRENT_SOURCE_DIR}/include\"")
+# GCC 12 takes Wave's shared empty-string sentinel (flex_string's SimpleStringStorage::emptyString_),
+# which the storage never frees, for a freed static: a false -Wfree-nonheap-object in every
+# instantiation. ASan would report a real one.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set_source_files_properties(preprocess.cpp PROPERTIES COMPILE_OPTIONS "-Wno-free-nonheap-object")
+endif()
 
 add_library(mpsim_mplc STATIC listing.cpp)
 target_link_libraries(mpsim_mplc PUBLIC mpsim_mplc_front mpsim_core)
