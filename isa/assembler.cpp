@@ -328,38 +328,13 @@ class Assembler {
     pa.a.name = expect(Tok::String, "the array's name").text;
     expect(Tok::Comma, "','");
     expect(Tok::LBracket, "'[' (the array's base address)");
-    int64_t offset = 0;
-    for (bool first = true; !at(Tok::RBracket); first = false) {
-      int sign = 1;
-      if (!first) {
-        if (at(Tok::Plus)) next();
-        else if (at(Tok::Minus)) { next(); sign = -1; }
-        else fail(peek().col, "expected '+', '-' or ']'");
-      } else if (at(Tok::Minus)) { next(); sign = -1; }
-      const Token& t = peek();
-      if (t.kind == Tok::Ident && is_register_name(t.text)) {
-        if (sign < 0) fail(t.col, "a register cannot be subtracted in an address");
-        if (pa.a.base_reg != kNoReg) fail(t.col, "an array's base takes one singular register");
-        pa.a.base_reg = reg('s', next());
-      } else if (t.kind == Tok::Number) {
-        next();
-        int64_t v;
-        if (looks_float(t.text) || !parse_int_literal(t.text, &v)) fail(t.col, "'" + t.text + "' is not an integer offset");
-        offset = wrapping_add(offset, v, sign);
-      } else if (t.kind == Tok::Ident) {
-        next();
-        if (auto e = equs_.find(t.text); e != equs_.end()) offset = wrapping_add(offset, e->second, sign);
-        else {
-          if (!pa.symbol.empty()) fail(t.col, "an address may name one label only");
-          if (sign < 0) fail(t.col, "a label cannot be negated");
-          pa.symbol = t.text;
-          pa.symbol_col = t.col;
-        }
-      } else {
-        fail(t.col, t.kind == Tok::End ? "expected ']' at end of line" : "unexpected '" + t.text + "' in an address");
-      }
-    }
-    next();  // ]
+    Address addr = address([&](const Token& t) {
+      if (pa.a.base_reg != kNoReg) fail(t.col, "an array's base takes one singular register");
+      pa.a.base_reg = reg('s', next());
+    });
+    const int64_t offset = addr.offset;
+    pa.symbol = addr.symbol;
+    pa.symbol_col = addr.symbol_col;
     if (offset < INT32_MIN || offset > UINT32_MAX) fail(d.col, "address offset out of range");
     pa.a.base_offset = uint32_t(offset);
     expect(Tok::Comma, "','");
@@ -502,54 +477,68 @@ class Assembler {
     });
   }
 
-  // [sb + pi + imm] in any order; which registers are allowed depends on the operand kind.
-  void mem_operand(Operand kind, Instr& in, size_t idx) {
-    expect(Tok::LBracket, "'['");
-    bool first = true;
+  // An address's terms up to its ']' (the '[' already read): numbers and .equ names add to the
+  // offset, at most one label, and registers, which `on_register` takes (it is at the token).
+  struct Address {
     int64_t offset = 0;
-    std::string sym;
-    uint32_t sym_col = 0;
-    while (!at(Tok::RBracket)) {
+    std::string symbol;
+    uint32_t symbol_col = 0;
+  };
+  template <class OnRegister>
+  Address address(OnRegister on_register) {
+    Address a;
+    for (bool first = true; !at(Tok::RBracket); first = false) {
       int sign = 1;
       if (!first) {
         if (at(Tok::Plus)) next();
         else if (at(Tok::Minus)) { next(); sign = -1; }
         else fail(peek().col, "expected '+', '-' or ']'");
       } else if (at(Tok::Minus)) { next(); sign = -1; }
-      first = false;
       const Token& t = peek();
       if (t.kind == Tok::Ident && is_register_name(t.text)) {
         if (sign < 0) fail(t.col, "a register cannot be subtracted in an address");
-        if (t.text[0] == 's') {
-          uint8_t& field = kind == Operand::RMem ? in.d : in.b;
-          if (field != kNoReg) fail(t.col, "an address takes one singular base register");
-          field = reg('s', next());
-        } else if (t.text[0] == 'p') {
-          if (kind == Operand::Mem) fail(t.col, "a direct address takes no plural register (use the indirect form, e.g. pldx)");
-          if (in.c != kNoReg) fail(t.col, "an address takes one plural index register");
-          in.c = reg('p', next());
-        } else {
-          fail(t.col, "a flag register cannot be part of an address");
-        }
+        on_register(t);
       } else if (t.kind == Tok::Number) {
         next();
         int64_t v;
         if (looks_float(t.text) || !parse_int_literal(t.text, &v)) fail(t.col, "'" + t.text + "' is not an integer offset");
-        offset = wrapping_add(offset, v, sign);
+        a.offset = wrapping_add(a.offset, v, sign);
       } else if (t.kind == Tok::Ident) {
         next();
-        auto e = equs_.find(t.text);
-        if (e != equs_.end()) offset = wrapping_add(offset, e->second, sign);
+        if (auto e = equs_.find(t.text); e != equs_.end()) a.offset = wrapping_add(a.offset, e->second, sign);
         else {
-          if (!sym.empty()) fail(t.col, "an address may name one label only");
+          if (!a.symbol.empty()) fail(t.col, "an address may name one label only");
           if (sign < 0) fail(t.col, "a label cannot be negated");
-          sym = t.text; sym_col = t.col;
+          a.symbol = t.text;
+          a.symbol_col = t.col;
         }
       } else {
         fail(t.col, t.kind == Tok::End ? "expected ']' at end of line" : "unexpected '" + t.text + "' in an address");
       }
     }
     next();  // ]
+    return a;
+  }
+
+  // [sb + pi + imm] in any order; which registers are allowed depends on the operand kind.
+  void mem_operand(Operand kind, Instr& in, size_t idx) {
+    expect(Tok::LBracket, "'['");
+    Address a = address([&](const Token& t) {
+      if (t.text[0] == 's') {
+        uint8_t& field = kind == Operand::RMem ? in.d : in.b;
+        if (field != kNoReg) fail(t.col, "an address takes one singular base register");
+        field = reg('s', next());
+      } else if (t.text[0] == 'p') {
+        if (kind == Operand::Mem) fail(t.col, "a direct address takes no plural register (use the indirect form, e.g. pldx)");
+        if (in.c != kNoReg) fail(t.col, "an address takes one plural index register");
+        in.c = reg('p', next());
+      } else {
+        fail(t.col, "a flag register cannot be part of an address");
+      }
+    });
+    const int64_t offset = a.offset;
+    const std::string& sym = a.symbol;
+    const uint32_t sym_col = a.symbol_col;
     if (kind == Operand::MemX && in.c == kNoReg) fail(peek().col, "an indirect address needs a plural index register, e.g. [p3 + 16]");
     if (!sym.empty()) fixups_.push_back({idx, Section::Text, 0, sym, offset, line_, sym_col, Fixup::Address});
     in.imm = sym.empty() ? offset : 0;

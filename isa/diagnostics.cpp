@@ -37,17 +37,22 @@ uint32_t SourceFile::origin_line(uint32_t line) const {
   return origins_.lines[line - 1].line;
 }
 
-std::string SourceFile::include_context(uint32_t line) const {
-  if (line == 0 || line > origins_.lines.size()) return "";
+std::string LineOrigins::include_chain(uint32_t file) const {
   std::string s;
-  int32_t f = int32_t(origins_.lines[line - 1].file);
-  for (int guard = 0; guard < 256 && f >= 0 && size_t(f) < origins_.included_from.size(); ++guard) {
-    const LineOrigins::Inclusion& inc = origins_.included_from[size_t(f)];
+  std::vector<bool> seen(included_from.size(), false);  // a file that includes itself ends the chain
+  for (int32_t f = int32_t(file); f >= 0 && size_t(f) < included_from.size() && !seen[size_t(f)];) {
+    seen[size_t(f)] = true;
+    const Inclusion& inc = included_from[size_t(f)];
     if (inc.parent < 0) break;
-    s += "In file included from " + origins_.files[size_t(inc.parent)] + ":" + std::to_string(inc.line) + ":\n";
+    s += "In file included from " + files[size_t(inc.parent)] + ":" + std::to_string(inc.line) + ":\n";
     f = inc.parent;
   }
   return s;
+}
+
+std::string SourceFile::include_context(uint32_t line) const {
+  if (line == 0 || line > origins_.lines.size()) return "";
+  return origins_.include_chain(origins_.lines[line - 1].file);
 }
 
 std::string Diagnostic::format() const {

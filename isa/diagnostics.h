@@ -23,6 +23,9 @@ struct LineOrigins {
   std::vector<std::string> files;      // [0]: the main file
   std::vector<Inclusion> included_from;  // per file
   std::vector<Origin> lines;           // per line of the text, from line 1
+
+  // "In file included from a.m:3:\n" lines for a file, innermost first (none for the main file).
+  std::string include_chain(uint32_t file) const;
 };
 
 class SourceFile {

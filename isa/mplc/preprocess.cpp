@@ -95,7 +95,7 @@ class Hooks : public wave::context_policies::default_preprocessing_hooks {
   void opened_include_file(ContextT const&, std::string const&, std::string const& absname, bool) {
     uint32_t parent = files_->stack.empty() ? 0 : files_->stack.back();
     uint32_t f = files_->file(absname, shown_name(absname));
-    files_->origins.included_from[f] = {int32_t(parent), files_->directive_line};
+    if (f != 0) files_->origins.included_from[f] = {int32_t(parent), files_->directive_line};  // the main file has no includer
     files_->stack.push_back(f);
   }
 
@@ -256,13 +256,7 @@ SourceFile preprocess(const SourceFile& src, const PreprocessOptions& opt, Diagn
     d.col = col;
     d.message = msg;
     d.source_line = f == 0 ? std::string(src.line(line)) : line_of_file(wave_file, line);
-    // The include chain of the file the message is in.
-    for (int32_t p = f; p >= 0 && size_t(p) < files.origins.included_from.size();) {
-      const LineOrigins::Inclusion& inc = files.origins.included_from[size_t(p)];
-      if (inc.parent < 0 || p == 0) break;
-      d.context += "In file included from " + files.origins.files[size_t(inc.parent)] + ":" + std::to_string(inc.line) + ":\n";
-      p = inc.parent;
-    }
+    d.context = files.origins.include_chain(f);
     diags.add(std::move(d));
   };
 

@@ -15,10 +15,8 @@ namespace {
 
 const std::string kDir = std::string(MPSIM_SOURCE_DIR) + "/programs/examples/";
 
-struct Lesson {
+struct Lesson : ProfiledRun {
   std::string src;
-  std::unique_ptr<TestDpu> dpu;
-  RunProfile profile;
   std::vector<LineProfile> lines;
 
   // The line of the source holding `text` (1-based), which must be unique.
@@ -45,11 +43,7 @@ struct Lesson {
 Lesson run_lesson(const std::string& name, const std::string& machine = "mp1-16k") {
   Lesson s;
   s.src = read_text(kDir + name + ".mpl");
-  isa::Program p = compile_mpl(s.src, 1, model(machine));
-  s.profile = RunProfile(p.code.size());
-  s.dpu = std::make_unique<TestDpu>(model(machine), std::move(p), Fidelity::Cycle);
-  s.dpu->acu.set_profile(&s.profile);
-  s.dpu->run();
+  static_cast<ProfiledRun&>(s) = run_profiled(s.src, 1, machine);
   s.lines = profile_by_line(s.dpu->prog, s.profile);
   return s;
 }

@@ -17,6 +17,7 @@
 
 #include "isa/mplc/mplc.h"
 #include "isa/semantics.h"
+#include "sim/stats/profile.h"
 #include "tests/sim/harness.h"
 
 namespace mpsim::test {
@@ -100,6 +101,22 @@ inline MplRun run_program(isa::Program p, const std::string& machine, Fidelity f
 inline MplRun run_mpl(const std::string& src, int level = 1, const std::string& machine = "mp1-1k",
                       const isa::AsmTarget* target = nullptr, Fidelity f = Fidelity::Analytic, bool check_bounds = false) {
   return run_program(compile_mpl(src, level, model(machine), target), machine, f, check_bounds);
+}
+
+// A run with its profile (sim/stats/profile.h); the profile is filled while the run lasts.
+struct ProfiledRun {
+  std::unique_ptr<TestDpu> dpu;
+  RunProfile profile;
+};
+
+inline ProfiledRun run_profiled(const std::string& src, int level, const std::string& machine, Fidelity f = Fidelity::Cycle) {
+  ProfiledRun r;
+  isa::Program p = compile_mpl(src, level, model(machine));
+  r.profile = RunProfile(p.code.size());
+  r.dpu = std::make_unique<TestDpu>(model(machine), std::move(p), f);
+  r.dpu->acu.set_profile(&r.profile);
+  r.dpu->run();
+  return r;
 }
 
 // Simulated times in a program's output depend on the cost model, not on the compiler.

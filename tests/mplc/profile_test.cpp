@@ -14,21 +14,6 @@ using namespace mpsim::test;
 
 namespace {
 
-struct ProfiledRun {
-  std::unique_ptr<TestDpu> dpu;
-  RunProfile profile;
-};
-
-ProfiledRun run_profiled(const std::string& src, int level, const std::string& machine, Fidelity f = Fidelity::Cycle) {
-  ProfiledRun r;
-  isa::Program p = compile_mpl(src, level, model(machine));
-  r.profile = RunProfile(p.code.size());
-  r.dpu = std::make_unique<TestDpu>(model(machine), std::move(p), f);
-  r.dpu->acu.set_profile(&r.profile);
-  r.dpu->run();
-  return r;
-}
-
 uint64_t line_cycles(const std::vector<LineProfile>& lines) {
   return std::accumulate(lines.begin(), lines.end(), uint64_t(0), [](uint64_t a, const LineProfile& l) { return a + l.cycles; });
 }
