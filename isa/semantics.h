@@ -167,10 +167,12 @@ inline D convert(S v, CvtMode mode) {
     } else {
       if (std::isnan(r)) return D(0);
       r = std::trunc(r);
-      // Saturate; compare in long double so that the bounds of 64-bit types are exact.
-      long double x = r;
-      if (x <= static_cast<long double>(std::numeric_limits<D>::min())) return std::numeric_limits<D>::min();
-      if (x >= static_cast<long double>(std::numeric_limits<D>::max())) return std::numeric_limits<D>::max();
+      // Saturate, comparing in a type that holds D's bounds exactly: double for up to 32 bits
+      // (which the host vectorises), long double for 64.
+      using Wide = std::conditional_t<(sizeof(D) <= 4), double, long double>;
+      Wide x = r;
+      if (x <= static_cast<Wide>(std::numeric_limits<D>::min())) return std::numeric_limits<D>::min();
+      if (x >= static_cast<Wide>(std::numeric_limits<D>::max())) return std::numeric_limits<D>::max();
       return static_cast<D>(r);
     }
   } else {

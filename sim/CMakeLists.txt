@@ -25,8 +25,10 @@ target_compile_definitions(mpsim_core PRIVATE MPSIM_DEFAULT_MODELS_DIR="${MPSIM_
 # (AVX2, not AVX-512) it sinks the op under the enable test and the loop stays scalar: 4x slower
 # float PE loops on such a host. Nothing reads the host's floating-point flags, and the option
 # changes no result (each operation still rounds as IEEE says), so the simulation stays
-# bit-identical to the golden model.
-set_source_files_properties(pe/pe_array.cpp PROPERTIES COMPILE_OPTIONS "-fno-trapping-math")
+# bit-identical to the golden model. -fno-math-errno likewise: a square root that must set errno
+# for a negative operand is a library call per lane; without errno it is the host's vector square
+# root, which rounds the same (IEEE's square root is exact-rounded), 10x faster.
+set_source_files_properties(pe/pe_array.cpp PROPERTIES COMPILE_OPTIONS "-fno-trapping-math;-fno-math-errno")
 
 add_library(mpsim_systemc STATIC machine/machine.cpp host/session.cpp)
 target_link_libraries(mpsim_systemc PUBLIC mpsim_core mpsim_heatmap PkgConfig::SYSTEMC)

@@ -58,9 +58,11 @@ inline void masked_flag_write(uint8_t* fd, const uint8_t* en, uint32_t n, F f) {
   constexpr uint32_t kChunk = 2048;
   alignas(64) uint8_t v[kChunk];
   for (uint32_t base = 0; base < n; base += kChunk) {
-    const uint32_t len = std::min(kChunk, n - base);
+    const uint32_t len = std::min(kChunk, n - base), end = base + len;
+    // i runs over [base, end) itself, not base + [0, len): the compiler then sees that the index
+    // never wraps and vectorises the loop (with base + i it did not: 5x slower compares).
 #pragma GCC ivdep
-    for (uint32_t i = 0; i < len; ++i) v[i] = f(base + i);
+    for (uint32_t i = base; i < end; ++i) v[i - base] = f(i);
     uint8_t* d = fd + base;
     const uint8_t* e = en + base;
 #pragma GCC ivdep
@@ -357,7 +359,15 @@ void k_sel(const PeOp& o, uint32_t b, uint32_t n) {
   const uint8_t* fs = o.fa + b;
   const uint32_t* alo = o.a0 + b;
   const uint32_t* ahi = hi_at<T>(o.a1, b);
-  if constexpr (Preg) {
+  if constexpr (Preg && sizeof(T) == 4) {
+    // One word per PE: a bit blend of the two words, which vectorises where the
+    // typed select did not.
+    const uint32_t* blo = o.b0 + b;
+    masked_write(o.d0 + b, o.en + b, n, [&](uint32_t i) {
+      const uint32_t m = 0u - uint32_t(fs[i] != 0);
+      return (alo[i] & m) | (blo[i] & ~m);
+    });
+  } else if constexpr (Preg) {
     const uint32_t* blo = o.b0 + b;
     const uint32_t* bhi = hi_at<T>(o.b1, b);
     masked_write_t<T>(o.d0 + b, hi_at<T>(o.d1, b), o.en + b, n, [&](uint32_t i) { return fs[i] ? rd<T>(alo, ahi, i) : rd<T>(blo, bhi, i); });
@@ -367,12 +377,12 @@ void k_sel(const PeOp& o, uint32_t b, uint32_t n) {
   }
 }
 
-template <class D, class S>
+// The rounding mode is a template argument: read per PE at run time it kept the loop scalar.
+template <class D, class S, isa::CvtMode Mode>
 void k_cvt(const PeOp& o, uint32_t b, uint32_t n) {
-  const isa::CvtMode mode = isa::CvtMode(o.u);
   const uint32_t* alo = o.a0 + b;
   const uint32_t* ahi = hi_at<S>(o.a1, b);
-  masked_write_t<D>(o.d0 + b, hi_at<D>(o.d1, b), o.en + b, n, [&](uint32_t i) { return isa::convert<D, S>(rd<S>(alo, ahi, i), mode); });
+  masked_write_t<D>(o.d0 + b, hi_at<D>(o.d1, b), o.en + b, n, [&](uint32_t i) { return isa::convert<D, S>(rd<S>(alo, ahi, i), Mode); });
 }
 
 // i counts from the tile's start; the identity is of the PE, b + i.
@@ -723,14 +733,22 @@ PeOp PeArrayCore::decode(const Instr& in, const uint32_t* s) {
     }
 
     case Format::P_CVT: {
-      o.u = uint32_t(isa::cvt_mode(info.sem));
       o.d0 = reg(in.a);
       o.d1 = hi(in.a, in.t);
       o.a0 = reg(in.b);
       o.a1 = hi(in.b, in.t2);
+      const isa::CvtMode mode = isa::cvt_mode(info.sem);
       isa::with_type(in.t, [&](auto zd) {
         using D = decltype(zd);
-        isa::with_type(in.t2, [&](auto zs) { o.run = &k_cvt<D, decltype(zs)>; });
+        isa::with_type(in.t2, [&](auto zs) {
+          using S = decltype(zs);
+          if constexpr (std::is_floating_point_v<S>) {
+            o.run = mode == isa::CvtMode::Round ? &k_cvt<D, S, isa::CvtMode::Round>
+                  : mode == isa::CvtMode::Floor ? &k_cvt<D, S, isa::CvtMode::Floor> : &k_cvt<D, S, isa::CvtMode::Trunc>;
+          } else {
+            o.run = &k_cvt<D, S, isa::CvtMode::Trunc>;  // an integer source has nothing to round
+          }
+        });
       });
       return o;
     }

@@ -141,6 +141,22 @@ int main(int argc, char** argv) {
     double fused = whole_program(m, *pr.body, pr.plural, runs, true), plain = whole_program(m, *pr.body, pr.plural, runs, false);
     std::printf("%-34s %12.3f %16.3g %12.3f %7.2fx\n", pr.name, fused, 1e9 / fused, plain, plain / fused);
   }
+  // Each kernel shape the renderer leans on, one instruction 16 times in a loop: a kernel the host
+  // compiler leaves scalar stands out here as several times the others' cost.
+  std::printf("\n%-34s %12s %16s\n", "one instruction in a loop", "ns/PE/instr", "PE-ops/s");
+  const char* kernels[] = {"fand f3, f1, f2", "pcmp.lt.f32 f3, p8, p10", "pcmp.lt.i32 f3, p2, 5", "psel.f32 p6, f1, p8, p10",
+                           "pld.u32 p6, [s2 + buf]", "pst.u32 p2, [s2 + buf]", "pld.u16 p6, [s2 + buf]", "pcvt.f32.u16 p6, p2",
+                           "pcvt.i32.f32 p6, p8", "psqrt.f32 p6, p8", "pdiv.f32 p6, p8, s5", "pldx.f32 p6, [s2 + p3]"};
+  for (const char* k : kernels) {
+    std::string body =
+        ".pdata\nbuf: .space 256\n.text\n        pid p0, iproc\n        pand.u32 p3, p0, 60\n        pcvt.f32.u32 p8, p0\n"
+        "        pmov.f32 p10, 3.5\n        pcmp.lt.u32 f1, p0, 9000\n        pcmp.lt.u32 f2, p0, 4000\n        pmov.i32 p2, 7\n"
+        "        smov.u32 s1, 0\n        smov.u32 s2, 8\n        smov.f32 s5, 2.5\nloop:\n";
+    for (int r = 0; r < 16; ++r) body += std::string("        ") + k + "\n";
+    body += "        sadd.u32 s1, s1, 1\n        scmp.lt.u32 s3, s1, " + std::to_string(iters) + "\n        bnz s3, loop\n        halt\n";
+    double ns = whole_program(m, body, 16 * iters, runs, true);
+    std::printf("%-34s %12.3f %16.3g\n", k, ns, 1e9 / ns);
+  }
   std::printf("\ntarget: at least 1e9 PE-operations per host second on one core for simple ALU operations\n");
   return 0;
 }
