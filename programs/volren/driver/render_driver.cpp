@@ -261,19 +261,26 @@ void load_shaded(Loader& ld, Session& s, const Layout& L, const ShadedVolume& sv
   const int ex = L.ext(L.j), ey = L.ext(L.i), ez = L.ext(L.k);
   const bool fixed = arith == Arithmetic::Fixed8;
   const uint32_t base_a = ld.pe(fixed ? "obj_a8" : "obj_a"), base_i = ld.pe(fixed ? "obj_i8" : "obj_i");
+  const uint32_t bytes = fixed ? 1 : 4;
+  // The element's words on every PE, found once per element: a look-up by name per PE and
+  // element was most of a render's host time when PPS is not simulated.
   for (int z = 0; z < ez; ++z)
     for (int y = 0; y < ey; ++y)
       for (int x = 0; x < ex; ++x) {
-        uint32_t e = uint32_t((z * ey + y) * ex + x);
+        const uint32_t e = uint32_t((z * ey + y) * ex + x);
+        const uint32_t addr_a = base_a + e * bytes, addr_i = base_i + e * bytes;
+        uint32_t* wa = pe.mem_words(addr_a / 4);
+        uint32_t* wi = pe.mem_words(addr_i / 4);
         for (uint32_t p = 0; p < n; ++p) {
           int gx = sub_s[p] * L.j - L.ovl + x, gy = sub_r[p] * L.i - L.ovl + y, gz = sub_t[p] * L.k - L.ovl + z;
           float a = sv.alpha.at_or_zero(gx, gy, gz), v = sv.intensity.at_or_zero(gx, gy, gz);
-          if (fixed) {
-            pe.write_mem(p, base_a + e, isa::DataType::U8, uint64_t(uint8_t(a)));
-            pe.write_mem(p, base_i + e, isa::DataType::U8, uint64_t(uint8_t(v)));
+          if (fixed) {  // a byte lane of PE memory's word-interleaved layout
+            const uint32_t sa = (addr_a % 4) * 8, si = (addr_i % 4) * 8;
+            wa[p] = (wa[p] & ~(0xffu << sa)) | (uint32_t(uint8_t(a)) << sa);
+            wi[p] = (wi[p] & ~(0xffu << si)) | (uint32_t(uint8_t(v)) << si);
           } else {
-            ld.words("obj_a", e)[p] = f32_bits(a);
-            ld.words("obj_i", e)[p] = f32_bits(v);
+            wa[p] = f32_bits(a);
+            wi[p] = f32_bits(v);
           }
         }
       }
