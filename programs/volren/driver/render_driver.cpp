@@ -141,7 +141,7 @@ std::vector<QuantisedStep> padded_steps(const LatticePermutation& perm, ShearSeq
   return steps;
 }
 
-void load_inputs(Loader& ld, Session& s, const Layout& L, const Volume& v, const ViewTransform& view,
+void load_inputs(Loader& ld, Session& s, const Layout& L, const Volume& v, bool with_density, const ViewTransform& view,
                  const std::vector<QuantisedStep>& steps, const RenderOptions& opt, const Shading& shading) {
   PeArrayCore& pe = s.pe();
   const uint32_t n = pe.npe();
@@ -175,7 +175,8 @@ void load_inputs(Loader& ld, Session& s, const Layout& L, const Volume& v, const
   const uint32_t bytes = wide ? 2 : 1;
   const uint32_t base = ld.pe(wide ? "dens16" : "dens8");
   const uint32_t lane_mask = wide ? 0xffffu : 0xffu;
-  for (int z = 0; z < dz; ++z)
+  // Only PPS reads the density: when the front end loads the shading, it stays unwritten.
+  for (int z = 0; with_density && z < dz; ++z)
     for (int y = 0; y < dy; ++y)
       for (int x = 0; x < dx; ++x) {
         // Each sample goes into its byte lanes of PE memory's word-interleaved layout.
@@ -560,7 +561,7 @@ RenderOutcome render_on_machine(const RenderRequest& req) {
   std::string memory_listing = req.explain_memory ? isa::describe_pe_memory(prog, model.pe.memory_bytes) : "";
   Session session(model, prog, req.run);
   Loader ld(session);
-  load_inputs(ld, session, L, volume, view, steps, opt, shading);
+  load_inputs(ld, session, L, volume, req.pps == RenderRequest::PpsSource::Machine, view, steps, opt, shading);
   if (req.pps == RenderRequest::PpsSource::Golden) {
     ShadedVolume sv;
     if (req.warp_data) {
