@@ -408,49 +408,68 @@ std::string renderer_source_path() {
   return std::string(MPSIM_DEFAULT_PROGRAMS_DIR) + "/volren/render.mpl";
 }
 
-RenderOutcome render_on_machine(const RenderRequest& req) {
-  MachineModel model = load_machine_model(req.machine, req.sets);
-  // The volume's size and type first, its samples only once the machine and the host can hold
-  // it (the multipass filter needs the samples to size its grids, so it loads them earlier).
-  VolumeShape shape;
-  Volume volume;
-  bool loaded = false;
-  auto load = [&] {
-    if (loaded) return;
-    loaded = true;
+namespace {
+
+// The request's volume: its size and type at once, its samples only once the machine and the
+// host are known to hold it.
+class RequestVolume {
+ public:
+  explicit RequestVolume(const RenderRequest& req) : req_(req) {
     if (req.volume_data) {
-      volume = *req.volume_data;
+      shape_ = VolumeShape{req.volume_data->dims, req.volume_data->type};
       return;
     }
     try {
-      volume = load_volume_spec(req.volume);
-    } catch (const VolumeError& e) {
-      throw UserError(std::string(e.what()));
-    }
-    if (volume.dims != shape.dims || volume.type != shape.type)
-      throw std::logic_error("internal error: " + req.volume + " loaded other than its probe said");
-  };
-  if (req.volume_data) {
-    shape = VolumeShape{req.volume_data->dims, req.volume_data->type};
-  } else {
-    try {
-      shape = probe_volume_spec(req.volume);
+      shape_ = probe_volume_spec(req.volume);
     } catch (const VolumeError& e) {
       throw UserError(std::string(e.what()));
     }
   }
-  ViewSpec spec = req.view ? *req.view : default_view(shape.dims, req.rotation);
+  const VolumeShape& shape() const { return shape_; }
+  const Volume& samples() {
+    if (loaded_) return volume_;
+    loaded_ = true;
+    if (req_.volume_data) {
+      volume_ = *req_.volume_data;
+      return volume_;
+    }
+    try {
+      volume_ = load_volume_spec(req_.volume);
+    } catch (const VolumeError& e) {
+      throw UserError(std::string(e.what()));
+    }
+    if (volume_.dims != shape_.dims || volume_.type != shape_.type)
+      throw std::logic_error("internal error: " + req_.volume + " loaded other than its probe said");
+    return volume_;
+  }
+
+ private:
+  const RenderRequest& req_;
+  VolumeShape shape_;
+  Volume volume_;
+  bool loaded_ = false;
+};
+
+// The combinations of options and data the renderer does not take, the view's first.
+void refuse_unsupported_view(const RenderRequest& req, const VolumeShape& shape, const ViewSpec& spec) {
   if (spec.volume_dims != shape.dims) throw UserError("mpsim render: error: the view is for another volume size");
   if (req.warp_data && req.arithmetic != Arithmetic::Float32)
     throw UserError("mpsim render: error: the data warp (filter study) is float32 only");
-  ViewTransform view(spec);
+}
+void refuse_unsupported(const RenderRequest& req, const VolumeShape& shape, const ViewTransform& view) {
   if (req.arithmetic == Arithmetic::Fixed8 && !view.fixed_supported())
     throw UserError("mpsim render: error: the fixed-point variant needs centres on half voxels; this view's are not");
   if (req.arithmetic == Arithmetic::Fixed8 && shape.type != SampleType::U8)
     throw UserError("mpsim render: error: --arith fixed8 renders 8-bit data; " + req.volume + " is " + to_string(shape.type));
-  if (shape.type == SampleType::F32 && !req.warp_data)
+  if (shape.type == SampleType::F32)  // the data warp's too: its program reads 8- or 16-bit data
     throw UserError("mpsim render: error: " + req.volume + " holds float samples; the renderer takes 8- or 16-bit data");
+  if (req.filter == Filter::Multipass && req.arithmetic != Arithmetic::Float32)
+    throw UserError("mpsim render: error: the multipass filter is float32 only");
+  if (req.pps == RenderRequest::PpsSource::Golden && req.pps_in_frame)
+    throw UserError("mpsim render: error: --pps golden leaves PPS out of the simulation; it cannot be in the frame (--pps-in-frame yes)");
+}
 
+RenderOptions options_for(const RenderRequest& req, const VolumeShape& shape) {
   RenderOptions opt;
   opt.filter = req.filter;
   opt.compositing = req.compositing;
@@ -459,175 +478,147 @@ RenderOutcome render_on_machine(const RenderRequest& req) {
   opt.transfer = TransferFunction::scaled_for(shape.type);
   opt.headlight = true;
   opt.edge_ring = req.edge_ring;
-  Shading shading = Shading::headlight(view);
+  return opt;
+}
 
-  Decomposition d = decompose_view(view, opt.permutation);
-  LatticePermutation perm(d, shift_arithmetic(opt.arithmetic));
-  Overlap ov = trilinear_overlap(d);  // guaranteed for every view of the sequence
-  int ovl = std::max({ov.below[0], ov.below[1], ov.below[2]}), ovh = std::max({ov.above[0], ov.above[1], ov.above[2]});
-  // Only the permutation warp resamples from local memory; the zero order hold and multipass
-  // fetch every voxel from the PE that owns it, so they hold no overlap.
-  if (req.filter != Filter::Foh) ovl = ovh = 0;
-  int box[3];
-  for (int a = 0; a < 3; ++a) box[a] = std::max(spec.volume_dims[a], spec.screen_dims[a]);
-  Layout L = make_layout(model, box, req.shorter_axis, req.mapping, ovl, ovh);
-  opt.segment_length = L.k;
-  MultipassBox mb;
-  std::vector<QuantisedStep> steps = padded_steps(perm, opt.permutation, req.fixed_passes);
-  if (req.filter == Filter::Multipass) {
-    if (req.arithmetic != Arithmetic::Float32) throw UserError("mpsim render: error: the multipass filter is float32 only");
-    steps = multipass_steps(view, Arithmetic::Float32, opt.multipass);
-    // The box of the golden model's grids (opacity and intensity share their support: both are
-    // 0 outside the volume, and the density ramp makes opacity 0 where intensity is not).
-    load();
-    Volume probe = volume;
-    if (!req.warp_data) {
-      ShadedVolume sv = pps(volume, opt.transfer, shading, Arithmetic::Float32);
-      probe = sv.intensity;  // the larger support of the two channels
-    }
-    warp_multipass_with_box(probe, view, Arithmetic::Float32, opt.multipass, &mb.box);
-    mb.bj = (mb.box.size[0] + L.px - 1) / L.px;
-    mb.bi = (mb.box.size[1] + L.py - 1) / L.py;
-    mb.bk = (mb.box.size[2] + L.pz - 1) / L.pz;
-  }
-
-  if (shape.type == SampleType::F32)
-    throw UserError("mpsim render: error: " + req.volume + " holds float samples; the renderer takes 8- or 16-bit data");
-  isa::Program prog = compile_renderer(model, configuration(spec, L, req, shape.type, mb), req.optimised);
+// Everything that decides the compiled program's size: the layout, its overlap, the multipass
+// grid and the edge ring.
+struct Fitted {
+  Layout L;
+  int ovl = 0, ovh = 0;
   bool measured_overlap = false;
-  if (prog.pe_data.size() > model.pe.memory_bytes && req.filter == Filter::Foh) {
-    // The guaranteed overlap bounds every view of the sequence; this view's exact footprint,
-    // measured in the renderer's own arithmetic, may be smaller and fit. Measuring walks every
-    // voxel, so first see whether the least overlap it can give (1/1) would fit at all.
-    Layout least = make_layout(model, box, req.shorter_axis, req.mapping, 1, 1);
-    bool could_fit = compile_renderer(model, configuration(spec, least, req, shape.type, mb), req.optimised).pe_data.size() <=
-                     model.pe.memory_bytes;
-    Overlap exact = could_fit ? measure_trilinear_overlap(view, d, opt.arithmetic) : ov;
-    int mo_l = 1, mo_h = 1;
-    for (int a = 0; a < 3; ++a) { mo_l = std::max(mo_l, exact.below[a]); mo_h = std::max(mo_h, exact.above[a]); }
-    if (mo_l < ovl || mo_h < ovh) {
-      measured_overlap = true;
-      ovl = mo_l;
-      ovh = mo_h;
-      L = make_layout(model, box, req.shorter_axis, req.mapping, ovl, ovh);
-      prog = compile_renderer(model, configuration(spec, L, req, shape.type, mb), req.optimised);
-    }
-  }
-  if (prog.pe_data.size() > model.pe.memory_bytes) {
-    std::string fits;
-    for (const std::string& other : catalogue_models()) {
-      try {
-        MachineModel m2 = load_machine_model(other);
-        Layout L2 = make_layout(m2, box, req.shorter_axis, ClusterMapping::Linear, ovl, ovh);
-        MultipassBox mb2 = mb;
-        mb2.bj = (mb.box.size[0] + L2.px - 1) / L2.px;
-        mb2.bi = (mb.box.size[1] + L2.py - 1) / L2.py;
-        mb2.bk = (mb.box.size[2] + L2.pz - 1) / L2.pz;
-        isa::Program p2 = compile_renderer(m2, configuration(spec, L2, req, shape.type, mb2), req.optimised);
-        if (p2.pe_data.size() <= m2.pe.memory_bytes) fits += std::string(fits.empty() ? "" : ", ") + other;
-      } catch (const UserError&) {
-      }
-    }
-    throw UserError("mpsim render: error: " + req.volume + " does not fit " + model.name + ": each PE needs " +
-                    std::to_string(prog.pe_data.size()) + " bytes (a " + std::to_string(L.j) + " x " + std::to_string(L.i) +
-                    " x " + std::to_string(L.k) + " subcube, overlap " + std::to_string(ovl) + "/" + std::to_string(ovh) +
-                    ") and has " + std::to_string(model.pe.memory_bytes) + (fits.empty() ? "; no machine of the catalogue holds it" : "; it fits " + fits) +
-                    " (or set pe.memory_bytes)\n" + isa::describe_pe_memory(prog, model.pe.memory_bytes, kMemoryRowsInRefusal));
-  }
-
-  if (req.pps == RenderRequest::PpsSource::Golden && req.pps_in_frame)
-    throw UserError("mpsim render: error: --pps golden leaves PPS out of the simulation; it cannot be in the frame (--pps-in-frame yes)");
-  check_host_memory(render_host_bytes(model, prog, shape.dims, spec.screen_dims), "rendering " + req.volume + " on " + model.name);
-  load();
+  MultipassBox mb;
   EdgeRing ring;
-  if (req.filter == Filter::Foh && req.edge_ring) {
-    ring = req.warp_data ? edge_ring_for(volume, d, [](float v) { return v != 0.0f; })
-                         : edge_ring_for(volume, d, [&](float v) { return may_be_opaque(opt.transfer, v); });
-    if (ring.any()) {
-      // A measured overlap covered the volume's voxels only; the ring's points need their own.
-      if (measured_overlap) {
-        Overlap exact = measure_trilinear_overlap(view, d, opt.arithmetic, ring.width);
-        for (int a = 0; a < 3; ++a) { ovl = std::max(ovl, exact.below[a]); ovh = std::max(ovh, exact.above[a]); }
-        L = make_layout(model, box, req.shorter_axis, req.mapping, ovl, ovh);
-      }
-      prog = compile_renderer(model, configuration(spec, L, req, shape.type, mb, ring), req.optimised);
-      if (prog.pe_data.size() > model.pe.memory_bytes)
-        throw UserError("mpsim render: error: " + req.volume + " does not fit " + model.name + " with its edge ring: each PE needs " +
-                        std::to_string(prog.pe_data.size()) + " bytes (overlap " + std::to_string(ovl) + "/" + std::to_string(ovh) +
-                        ") and has " + std::to_string(model.pe.memory_bytes) + " (or --edge-ring no, or set pe.memory_bytes)\n" +
-                        isa::describe_pe_memory(prog, model.pe.memory_bytes, kMemoryRowsInRefusal));
-    }
-  }
-  std::string memory_listing = req.explain_memory ? isa::describe_pe_memory(prog, model.pe.memory_bytes) : "";
-  Session session(model, prog, req.run);
-  Loader ld(session);
-  load_inputs(ld, session, L, volume, req.pps == RenderRequest::PpsSource::Machine, view, steps, opt, shading);
-  if (req.pps == RenderRequest::PpsSource::Golden) {
-    ShadedVolume sv;
-    if (req.warp_data) {
-      sv.alpha = volume;  // the data warp: opacity is the sample, intensity 0 (render.mpl's pps)
-      sv.intensity = Volume(volume.dims, volume.type);
-    } else {
-      sv = pps(volume, opt.transfer, shading, opt.arithmetic);
-    }
-    load_shaded(ld, session, L, sv, opt.arithmetic);
-  }
-  session.run();
+  isa::Program prog;
+};
 
-  RenderOutcome out;
-  out.memory_listing = memory_listing;
-  out.layout = L;
-  out.frame_seconds = ld.get_f64("t_frame");
-  out.warp_seconds = ld.get_f64("t_warp");
-  out.pps_seconds = ld.get_f64("t_pps");
-  out.sent = ld.get_i32("sent");
-  out.dropped = ld.get_i32("dropped");
-  out.ring = ring;
-  Volume& wa = out.warped_alpha;
-  Volume& wi = out.warped_intensity;
-  read_results(ld, session, L, spec, req.arithmetic, wa, wi, out.image);
-  if (!req.dump_warped.empty()) dump_warped(req.dump_warped, wa, wi);
-  if (!req.image_path.empty()) {
-    StagedOutput file(req.image_path);
+// What a render needs besides the request: its machine, view and volume, and where they stand.
+struct RenderSetup {
+  const RenderRequest& req;
+  const MachineModel& model;
+  const ViewSpec& spec;
+  const ViewTransform& view;
+  const Decomposition& d;
+  const RenderOptions& opt;
+  SampleType data;
+  int box[3];
+};
+
+isa::Program compile_for(const RenderSetup& rs, const Fitted& f) {
+  return compile_renderer(rs.model, configuration(rs.spec, f.L, rs.req, rs.data, f.mb, f.ring), rs.req.optimised);
+}
+
+// The multipass filter's grids: the box of the golden model's (opacity and intensity share
+// their support: both are 0 outside the volume, and the density ramp makes opacity 0 where
+// intensity is not).
+MultipassBox multipass_box(const RenderSetup& rs, const Layout& L, const Shading& shading, const Volume& volume) {
+  MultipassBox mb;
+  Volume probe = volume;
+  if (!rs.req.warp_data) {
+    ShadedVolume sv = pps(volume, rs.opt.transfer, shading, Arithmetic::Float32);
+    probe = sv.intensity;  // the larger support of the two channels
+  }
+  warp_multipass_with_box(probe, rs.view, Arithmetic::Float32, rs.opt.multipass, &mb.box);
+  mb.bj = (mb.box.size[0] + L.px - 1) / L.px;
+  mb.bi = (mb.box.size[1] + L.py - 1) / L.py;
+  mb.bk = (mb.box.size[2] + L.pz - 1) / L.pz;
+  return mb;
+}
+
+// The guaranteed overlap bounds every view of the sequence; this view's exact footprint,
+// measured in the renderer's own arithmetic, may be smaller and fit. Measuring walks every
+// voxel, so first see whether the least overlap it can give (1/1) would fit at all.
+void try_measured_overlap(const RenderSetup& rs, Fitted& f) {
+  const RenderRequest& req = rs.req;
+  Fitted least = f;
+  least.L = make_layout(rs.model, rs.box, req.shorter_axis, req.mapping, 1, 1);
+  if (compile_for(rs, least).pe_data.size() > rs.model.pe.memory_bytes) return;
+  Overlap exact = measure_trilinear_overlap(rs.view, rs.d, rs.opt.arithmetic);
+  int mo_l = 1, mo_h = 1;
+  for (int a = 0; a < 3; ++a) { mo_l = std::max(mo_l, exact.below[a]); mo_h = std::max(mo_h, exact.above[a]); }
+  if (mo_l < f.ovl || mo_h < f.ovh) {
+    f.measured_overlap = true;
+    f.ovl = mo_l;
+    f.ovh = mo_h;
+    f.L = make_layout(rs.model, rs.box, req.shorter_axis, req.mapping, f.ovl, f.ovh);
+    f.prog = compile_for(rs, f);
+  }
+}
+
+// A program too large for the machine's PEs: the refusal, with the machines of the catalogue
+// whose PEs would hold it.
+[[noreturn]] void refuse_memory(const RenderRequest& req, const MachineModel& model, const RenderSetup& rs, const Fitted& f) {
+  std::string fits;
+  for (const std::string& other : catalogue_models()) {
     try {
-      write_image(file.temporary(), out.image, req.image_format);
+      MachineModel m2 = load_machine_model(other);
+      Layout L2 = make_layout(m2, rs.box, req.shorter_axis, ClusterMapping::Linear, f.ovl, f.ovh);
+      MultipassBox mb2 = f.mb;
+      mb2.bj = (f.mb.box.size[0] + L2.px - 1) / L2.px;
+      mb2.bi = (f.mb.box.size[1] + L2.py - 1) / L2.py;
+      mb2.bk = (f.mb.box.size[2] + L2.pz - 1) / L2.pz;
+      isa::Program p2 = compile_renderer(m2, configuration(rs.spec, L2, req, rs.data, mb2), req.optimised);
+      if (p2.pe_data.size() <= m2.pe.memory_bytes) fits += std::string(fits.empty() ? "" : ", ") + other;
     } catch (const UserError&) {
-      throw;
-    } catch (const std::exception& e) {
-      throw UserError(req.image_path + ": error: " + file.in_terms_of_target(e.what()));
     }
-    file.commit();
   }
+  const Layout& L = f.L;
+  throw UserError("mpsim render: error: " + req.volume + " does not fit " + model.name + ": each PE needs " +
+                  std::to_string(f.prog.pe_data.size()) + " bytes (a " + std::to_string(L.j) + " x " + std::to_string(L.i) +
+                  " x " + std::to_string(L.k) + " subcube, overlap " + std::to_string(f.ovl) + "/" + std::to_string(f.ovh) +
+                  ") and has " + std::to_string(model.pe.memory_bytes) + (fits.empty() ? "; no machine of the catalogue holds it" : "; it fits " + fits) +
+                  " (or set pe.memory_bytes)\n" + isa::describe_pe_memory(f.prog, model.pe.memory_bytes, kMemoryRowsInRefusal));
+}
 
-  if (req.check_golden && req.warp_data) {
-    // The data warp against the golden model's own warps of the data.
+// The permutation warp also sends the ring of lattice points around the volume that the data's
+// faces need; a measured overlap covered the volume's voxels only, so the ring needs its own.
+void add_edge_ring(const RenderSetup& rs, const Volume& volume, Fitted& f) {
+  const RenderRequest& req = rs.req;
+  f.ring = req.warp_data ? edge_ring_for(volume, rs.d, [](float v) { return v != 0.0f; })
+                         : edge_ring_for(volume, rs.d, [&](float v) { return may_be_opaque(rs.opt.transfer, v); });
+  if (!f.ring.any()) return;
+  if (f.measured_overlap) {
+    Overlap exact = measure_trilinear_overlap(rs.view, rs.d, rs.opt.arithmetic, f.ring.width);
+    for (int a = 0; a < 3; ++a) { f.ovl = std::max(f.ovl, exact.below[a]); f.ovh = std::max(f.ovh, exact.above[a]); }
+    f.L = make_layout(rs.model, rs.box, req.shorter_axis, req.mapping, f.ovl, f.ovh);
+  }
+  f.prog = compile_for(rs, f);
+  if (f.prog.pe_data.size() > rs.model.pe.memory_bytes)
+    throw UserError("mpsim render: error: " + req.volume + " does not fit " + rs.model.name + " with its edge ring: each PE needs " +
+                    std::to_string(f.prog.pe_data.size()) + " bytes (overlap " + std::to_string(f.ovl) + "/" + std::to_string(f.ovh) +
+                    ") and has " + std::to_string(rs.model.pe.memory_bytes) + " (or --edge-ring no, or set pe.memory_bytes)\n" +
+                    isa::describe_pe_memory(f.prog, rs.model.pe.memory_bytes, kMemoryRowsInRefusal));
+}
+
+// The run's results against the golden model's: the data warp against its warps of the data,
+// a render against its frame (warped channels, image, and the permutation's sent and dropped).
+void check_golden(const RenderRequest& req, const Volume& volume, const ViewSpec& spec, const ViewTransform& view,
+                  const LatticePermutation& perm, const RenderOptions& opt, RenderOutcome& out) {
+  const Volume& wa = out.warped_alpha;
+  const Volume& wi = out.warped_intensity;
+  if (req.warp_data) {
     Volume gold = req.filter == Filter::Zoh ? warp_zoh(volume, view, Arithmetic::Float32)
                   : req.filter == Filter::Multipass ? warp_multipass(volume, view, Arithmetic::Float32, opt.multipass)
-                                                    : warp_foh(volume, view, perm, Arithmetic::Float32, nullptr, ring);
-    out.golden_checked = true;
+                                                    : warp_foh(volume, view, perm, Arithmetic::Float32, nullptr, out.ring);
     out.golden_difference = first_difference("warped data", wa, gold);
-    out.golden_equal = out.golden_difference.empty();
-  } else if (req.check_golden) {
+  } else {
     Frame g = render(volume, spec, opt);
-    out.golden_checked = true;
     out.golden_difference = first_difference("warped opacity", wa, g.warped_alpha);
     if (out.golden_difference.empty()) out.golden_difference = first_difference("warped intensity", wi, g.warped_intensity);
     if (out.golden_difference.empty()) out.golden_difference = image_difference(out.image, g.image);
-    if (out.golden_difference.empty() && req.filter == Filter::Foh && !req.warp_data && (out.sent != g.stats.sent || out.dropped != g.stats.dropped))
+    if (out.golden_difference.empty() && req.filter == Filter::Foh && (out.sent != g.stats.sent || out.dropped != g.stats.dropped))
       out.golden_difference = "sent/dropped " + std::to_string(out.sent) + "/" + std::to_string(out.dropped) + " against the golden model's " +
                               std::to_string(g.stats.sent) + "/" + std::to_string(g.stats.dropped);
-    out.golden_equal = out.golden_difference.empty();
   }
+  out.golden_checked = true;
+  out.golden_equal = out.golden_difference.empty();
+}
 
-  std::string fid = to_string(req.run.fidelity);
-  out.stats = session.stats().to_json(model, renderer_source_path(), fid);
-  out.model_toml = model.to_toml();
-  if (req.run.profile) {
-    const uint64_t cycles = session.stats().total_cycles;
-    out.profile = profile_to_json(session.program(), session.profile(), renderer_source_path(), model.name, cycles, model.cycle_seconds());
-    out.profile_summary = format_profile_summary(session.program(), session.profile(), cycles);
-  }
-  out.stats["render"] = {
+// The stats' "render" section: what was rendered, how, and what came of it.
+nlohmann::json render_section(const RenderRequest& req, const RenderOutcome& out, const Volume& volume, const ViewSpec& spec) {
+  const Layout& L = out.layout;
+  const EdgeRing& ring = out.ring;
+  return {
       {"volume", req.volume},
       {"size", {volume.dims[0], volume.dims[1], volume.dims[2]}},
       {"screen", {spec.screen_dims[0], spec.screen_dims[1], spec.screen_dims[2]}},
@@ -656,6 +647,96 @@ RenderOutcome render_on_machine(const RenderRequest& req) {
       {"golden", out.golden_checked ? (out.golden_equal ? "equal" : "DIFFERENT: " + out.golden_difference) : "not checked"},
       {"image", req.image_path},
   };
+}
+
+void write_render_image(const RenderRequest& req, const Image& image) {
+  StagedOutput file(req.image_path);
+  try {
+    write_image(file.temporary(), image, req.image_format);
+  } catch (const UserError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw UserError(req.image_path + ": error: " + file.in_terms_of_target(e.what()));
+  }
+  file.commit();
+}
+
+}  // namespace
+
+RenderOutcome render_on_machine(const RenderRequest& req) {
+  MachineModel model = load_machine_model(req.machine, req.sets);
+  RequestVolume source(req);
+  const VolumeShape& shape = source.shape();
+  ViewSpec spec = req.view ? *req.view : default_view(shape.dims, req.rotation);
+  refuse_unsupported_view(req, shape, spec);
+  ViewTransform view(spec);
+  refuse_unsupported(req, shape, view);
+  RenderOptions opt = options_for(req, shape);
+  Shading shading = Shading::headlight(view);
+  Decomposition d = decompose_view(view, opt.permutation);
+  LatticePermutation perm(d, shift_arithmetic(opt.arithmetic));
+  RenderSetup rs{req, model, spec, view, d, opt, shape.type, {}};
+  for (int a = 0; a < 3; ++a) rs.box[a] = std::max(spec.volume_dims[a], spec.screen_dims[a]);
+
+  Fitted f;
+  // Only the permutation warp resamples from local memory; the zero order hold and multipass
+  // fetch every voxel from the PE that owns it, so they hold no overlap.
+  if (req.filter == Filter::Foh) {
+    Overlap ov = trilinear_overlap(d);  // guaranteed for every view of the sequence
+    f.ovl = std::max({ov.below[0], ov.below[1], ov.below[2]});
+    f.ovh = std::max({ov.above[0], ov.above[1], ov.above[2]});
+  }
+  f.L = make_layout(model, rs.box, req.shorter_axis, req.mapping, f.ovl, f.ovh);
+  opt.segment_length = f.L.k;
+  std::vector<QuantisedStep> steps = padded_steps(perm, opt.permutation, req.fixed_passes);
+  if (req.filter == Filter::Multipass) {
+    steps = multipass_steps(view, Arithmetic::Float32, opt.multipass);
+    f.mb = multipass_box(rs, f.L, shading, source.samples());  // the multipass grids need the samples to size them
+  }
+  f.prog = compile_for(rs, f);
+  if (f.prog.pe_data.size() > model.pe.memory_bytes && req.filter == Filter::Foh) try_measured_overlap(rs, f);
+  if (f.prog.pe_data.size() > model.pe.memory_bytes) refuse_memory(req, model, rs, f);
+  check_host_memory(render_host_bytes(model, f.prog, shape.dims, spec.screen_dims), "rendering " + req.volume + " on " + model.name);
+  const Volume& volume = source.samples();
+  if (req.filter == Filter::Foh && req.edge_ring) add_edge_ring(rs, volume, f);
+
+  RenderOutcome out;
+  out.memory_listing = req.explain_memory ? isa::describe_pe_memory(f.prog, model.pe.memory_bytes) : "";
+  Session session(model, f.prog, req.run);
+  Loader ld(session);
+  load_inputs(ld, session, f.L, volume, req.pps == RenderRequest::PpsSource::Machine, view, steps, opt, shading);
+  if (req.pps == RenderRequest::PpsSource::Golden) {
+    ShadedVolume sv;
+    if (req.warp_data) {
+      sv.alpha = volume;  // the data warp: opacity is the sample, intensity 0 (render.mpl's pps)
+      sv.intensity = Volume(volume.dims, volume.type);
+    } else {
+      sv = pps(volume, opt.transfer, shading, opt.arithmetic);
+    }
+    load_shaded(ld, session, f.L, sv, opt.arithmetic);
+  }
+  session.run();
+
+  out.layout = f.L;
+  out.frame_seconds = ld.get_f64("t_frame");
+  out.warp_seconds = ld.get_f64("t_warp");
+  out.pps_seconds = ld.get_f64("t_pps");
+  out.sent = ld.get_i32("sent");
+  out.dropped = ld.get_i32("dropped");
+  out.ring = f.ring;
+  read_results(ld, session, f.L, spec, req.arithmetic, out.warped_alpha, out.warped_intensity, out.image);
+  if (!req.dump_warped.empty()) dump_warped(req.dump_warped, out.warped_alpha, out.warped_intensity);
+  if (!req.image_path.empty()) write_render_image(req, out.image);
+  if (req.check_golden) check_golden(req, volume, spec, view, perm, opt, out);
+
+  out.stats = session.stats().to_json(model, renderer_source_path(), to_string(req.run.fidelity));
+  out.model_toml = model.to_toml();
+  if (req.run.profile) {
+    const uint64_t cycles = session.stats().total_cycles;
+    out.profile = profile_to_json(session.program(), session.profile(), renderer_source_path(), model.name, cycles, model.cycle_seconds());
+    out.profile_summary = format_profile_summary(session.program(), session.profile(), cycles);
+  }
+  out.stats["render"] = render_section(req, out, volume, spec);
   return out;
 }
 
