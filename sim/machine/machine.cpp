@@ -190,10 +190,14 @@ void Acu::busy(Unit u, uint64_t start, uint64_t end, uint32_t pc) {
 }
 
 void Acu::acu_waits(uint64_t from, uint64_t until, Unit on, Stall why) {
+  // Without a VCD no other process has anything to show, and the schedule has already decided
+  // the cycles: the thread keeps running ahead and catches up by the quantum (run()). Waiting
+  // here was a context switch per stall, a third of the host time of a 1K frame.
+  if (!vcd_) return;
   sync_to(from);
-  if (vcd_) show_stall(uint32_t(why) + 1);
+  show_stall(uint32_t(why) + 1);
   UnitTimeline* unit = timelines_[size_t(on)];
-  if (vcd_ && unit) {
+  if (unit) {
     // The unit's process reaches the end (or start) the schedule waits for at exactly `until`.
     while (sc_cycles() < until) wait(unit->edge);
     if (sc_cycles() != until)
@@ -202,7 +206,7 @@ void Acu::acu_waits(uint64_t from, uint64_t until, Unit on, Stall why) {
   } else {
     sync_to(until);
   }
-  if (vcd_) show_stall(0);
+  show_stall(0);
 }
 
 void Acu::show_stall(uint32_t code) {

@@ -3,8 +3,9 @@
 // goes through ports to the PeArray, Xnet and Router modules, which run it on the shared
 // structure-of-arrays state (DpuCores); the schedule (DpuTiming) says when each unit is busy.
 // The array, the memory units and the router are processes (UnitTimeline) that occupy those
-// intervals in simulated time; the Acu thread runs ahead of SystemC time by up to a quantum and,
-// where the schedule makes it wait for a unit, waits for that unit's event. No module per PE:
+// intervals in simulated time (when a VCD records them); the Acu thread runs ahead of SystemC
+// time by up to a quantum and, with a VCD, where the schedule makes it wait for a unit, waits for
+// that unit's event. No module per PE:
 // the PE array is one module with loops inside, the memory units of all clusters one process.
 #pragma once
 
