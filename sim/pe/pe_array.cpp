@@ -4,6 +4,10 @@
 #include <cstdlib>
 #include <cstring>
 
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
+
 #include "isa/diagnostics.h"
 #include "isa/semantics.h"
 
@@ -20,11 +24,29 @@ void PeArrayCore::FreeDeleter::operator()(void* p) const { std::free(p); }
 
 namespace {
 
+// The PE state is touched row by row, every PE of a row at once, so the touched part of a large
+// array is contiguous: 2 MB pages there take a 512th of the page faults (with 4 KB pages a 16K
+// frame spent a tenth of its host time in them) and hold little that is not used. Linux only;
+// elsewhere, and where the kernel declines, the pages stay as they are.
+void advise_huge_pages(void* p, size_t bytes) {
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  constexpr uintptr_t kHuge = uintptr_t(2) << 20;
+  if (bytes < 8 * kHuge) return;
+  const uintptr_t begin = (reinterpret_cast<uintptr_t>(p) + kHuge - 1) & ~(kHuge - 1);
+  const uintptr_t end = (reinterpret_cast<uintptr_t>(p) + bytes) & ~(kHuge - 1);
+  if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+#else
+  (void)p;
+  (void)bytes;
+#endif
+}
+
 template <class T>
 T* zeroed(size_t n, const char* what, const MachineModel& m) {
   // calloc: PE memory of a 16K machine is 1 GB of host memory that a program mostly never
   // touches; the OS hands out zero pages only where it does.
   void* p = std::calloc(n, sizeof(T));
+  if (p) advise_huge_pages(p, n * sizeof(T));
   if (!p)
     throw UserError("the host cannot hold the " + std::string(what) + " of " + m.name + ": " +
                     std::to_string(n * sizeof(T) >> 20) + " MB for " + std::to_string(m.npe()) + " PEs (pe.memory_bytes = " +
