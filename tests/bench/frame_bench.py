@@ -71,7 +71,7 @@ def number(d, key, where):
 
 
 def read_stats(path, filter_name, strict):
-    """Host seconds of the timed frame and of PPS from one run's stats."""
+    """Host seconds of the timed frame and of PPS from one run's stats, and what was rendered."""
     try:
         with open(path) as f:
             d = json.load(f)
@@ -100,12 +100,16 @@ def read_stats(path, filter_name, strict):
         if sum(phases.values()) > total * 1.001 + 1e-6:
             raise BenchError(f"{path}: host.phase_seconds add up to {sum(phases.values())} s, "
                              f"more than host.seconds {total} s")
-    return frame, pps
+    what = f"{d.get('machine')}, {render.get('volume')}, {d.get('fidelity')} fidelity"
+    return frame, pps, what
 
 
 def run(cmd):
     t0 = time.perf_counter()
-    p = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    try:
+        p = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    except OSError as e:
+        raise BenchError(f"{cmd[0]}: {e}")
     wall = time.perf_counter() - t0
     if p.returncode != 0:
         raise BenchError(f"{' '.join(cmd)}: exit {p.returncode}\n{p.stderr.strip()}")
@@ -114,6 +118,7 @@ def run(cmd):
 
 def measure(mpsim, runs, extra, strict, tmp):
     samples = {key: [] for key, *_ in ROWS}
+    rendered = []
 
     def frame_cell(filter_name):
         def cell():
@@ -121,11 +126,12 @@ def measure(mpsim, runs, extra, strict, tmp):
             if os.path.exists(stats):
                 os.remove(stats)
             run([mpsim, "render", "--rotate", ROTATE, "--filter", filter_name, "--stats", stats] + extra)
-            frame, pps = read_stats(stats, filter_name, strict)
+            frame, pps, what = read_stats(stats, filter_name, strict)
+            rendered.append(what)
             samples[f"{filter_name}_frame"].append(frame)
             # PPS from the foh runs only, so that each row is a median of N runs. Its work
-            # depends on the view (4x the instructions at 40,40,40 as at 0,0,0), so it is the
-            # rotated frame's.
+            # depends on the view (at 40,40,40 four times its instructions at 0,0,0), so this
+            # is the rotated view's.
             if filter_name == "foh":
                 samples["pps"].append(pps)
         return cell
@@ -138,7 +144,7 @@ def measure(mpsim, runs, extra, strict, tmp):
         k = r % len(cells)
         for cell in cells[k:] + cells[:k]:
             cell()
-    return {key: statistics.median(v) for key, v in samples.items()}
+    return {key: statistics.median(v) for key, v in samples.items()}, rendered[-1]
 
 
 def read_baseline(path):
@@ -177,7 +183,7 @@ def baseline_record(medians, runs, extra):
     }
 
 
-def table(medians, runs, extra, baseline):
+def table(medians, rendered, runs, extra, baseline):
     default_render = not extra
     # A baseline of another render would compare different work.
     base = baseline["median_seconds"] if baseline and baseline["render_options"] == extra else None
@@ -200,9 +206,10 @@ def table(medians, runs, extra, baseline):
         ])
     widths = [max(len(r[i]) for r in [head] + lines) for i in range(len(head))]
     fmt = lambda r: "  ".join(c.ljust(w) if i == 0 else c.rjust(w) for i, (c, w) in enumerate(zip(r, widths)))
-    render = "mpsim render " + " ".join(extra) if extra else "mp1-16k, phantom:sphere:128, cycle fidelity"
     runs_said = f"medians of {runs} interleaved runs" if runs > 1 else "1 run"
-    out = [f"mpsim frame benchmark: {render}; frames at --rotate {ROTATE}, end to end with no options",
+    options = f" (options {' '.join(extra)})" if extra else ""
+    out = [f"mpsim frame benchmark: {rendered}{options}; frames at --rotate {ROTATE}, "
+           f"end to end with no other options",
            f"{runs_said} on a shared host ({host_cpu()}, {os.cpu_count()} cores); "
            f"single runs vary by about 30%",
            "", fmt(head), fmt(["-" * w for w in widths])]
@@ -236,8 +243,8 @@ def main(argv):
     try:
         baseline = read_baseline(a.baseline) if a.baseline else None
         with tempfile.TemporaryDirectory(prefix="mpsim-frame-bench-") as tmp:
-            medians = measure(a.mpsim, a.runs, extra, a.check, tmp)
-        print(table(medians, a.runs, extra, baseline), flush=True)
+            medians, rendered = measure(a.mpsim, a.runs, extra, a.check, tmp)
+        print(table(medians, rendered, a.runs, extra, baseline), flush=True)
         if a.write_baseline:
             record = baseline_record(medians, a.runs, extra)
             tmpfile = a.write_baseline + ".tmp"
