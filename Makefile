@@ -43,9 +43,13 @@ test-sanitize: deps
 demo: build
 	@scripts/demo.sh $(BUILD)
 
+# The frame rows time whole renders: medians of BENCH_RUNS interleaved runs, as single runs on a
+# shared host vary by a third, beside the committed tests/bench/frame_baseline.json.
+BENCH_RUNS ?= 5
 bench: build
 	$(BUILD)/tests/bench/mpsim_bench
 	$(BUILD)/tests/net/mpsim_router_bench
+	python3 tests/bench/frame_bench.py $(BUILD)/sim/cli/mpsim --runs $(BENCH_RUNS) --baseline tests/bench/frame_baseline.json
 
 clean:
 	rm -rf $(BUILD)
