@@ -2,6 +2,7 @@
 # error, images (sim/image_file). Plain C++ (no SystemC): the MPL renderer's front end and `mpsim render` link it.
 add_library(mpsim_volren STATIC
   shear.cpp
+  lattice_permutation.cpp
   view.cpp
   volume.cpp
   golden.cpp

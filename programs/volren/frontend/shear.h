@@ -1,6 +1,7 @@
 // Shear maths of the permutation warp (Wittenbrink & Somani, section 2.1): rotations, their
 // decompositions into single-coordinate shears, and the lattice permutation M those shears
-// define once each shift is rounded.
+// define once each shift is rounded. The decompositions are defined in shear.cpp, M and what
+// measuring it gives in lattice_permutation.cpp.
 //
 // Conventions (see programs/volren/MATHS.md for the derivations):
 //   - Coordinates are (x, y, z) = indices 0, 1, 2; a point is a column vector.
