@@ -58,25 +58,12 @@ RouterOpRecord RouterCore::execute(const isa::Instr& in, const uint32_t* s, Fide
   isa::DataType t = in.t;
   if (fetch) {
     // Replies come back to the requesters; reads do not depend on order.
-    uint32_t* dlo = pe_.reg(in.a);
-    uint32_t* dhi = isa::is_wide(t) ? pe_.reg(in.a + 1) : nullptr;
-    for (uint32_t i = 0; i < n; ++i) {
-      if (!active_[i]) continue;
-      uint64_t v = pe_.read_mem(dst_[i], addr_[i], t);
-      dlo[i] = uint32_t(v);
-      if (dhi) dhi[i] = uint32_t(v >> 32);
-    }
+    pe_.gather_mem(dst_.data(), addr_.data(), active_.data(), n, t, pe_.reg(in.a), isa::is_wide(t) ? pe_.reg(in.a + 1) : nullptr);
     return rec;
   }
 
   // Sends land in PE order, so the highest-numbered sender to an address is the one that stays.
-  const uint32_t* vlo = pe_.reg(in.b);
-  const uint32_t* vhi = isa::is_wide(t) ? pe_.reg(in.b + 1) : nullptr;
-  for (uint32_t i = 0; i < n; ++i) {
-    if (!active_[i]) continue;
-    uint64_t v = vlo[i] | (vhi ? uint64_t(vhi[i]) << 32 : 0);
-    pe_.write_mem(dst_[i], addr_[i], t, v);
-  }
+  pe_.scatter_mem(dst_.data(), addr_.data(), active_.data(), n, t, pe_.reg(in.b), isa::is_wide(t) ? pe_.reg(in.b + 1) : nullptr);
   return rec;
 }
 

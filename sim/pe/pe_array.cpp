@@ -248,6 +248,36 @@ void PeArrayCore::write_mem(uint32_t pe, uint32_t addr, DataType t, uint64_t raw
   word = lane_write(word, addr % 4, bytes, uint32_t(raw));
 }
 
+void PeArrayCore::gather_mem(const uint32_t* pe, const uint32_t* addr, const uint8_t* active, uint32_t n, DataType t,
+                             uint32_t* lo, uint32_t* hi) const {
+  if (isa::width_bytes(t) == 4) {
+    const uint32_t* mem = mem_.get();
+    const size_t stride = stride_;
+    for (uint32_t i = 0; i < n; ++i)
+      if (active[i]) lo[i] = mem[size_t(addr[i] / 4) * stride + pe[i]];
+    return;
+  }
+  for (uint32_t i = 0; i < n; ++i) {
+    if (!active[i]) continue;
+    const uint64_t v = read_mem(pe[i], addr[i], t);
+    lo[i] = uint32_t(v);
+    if (hi) hi[i] = uint32_t(v >> 32);
+  }
+}
+
+void PeArrayCore::scatter_mem(const uint32_t* pe, const uint32_t* addr, const uint8_t* active, uint32_t n, DataType t,
+                              const uint32_t* lo, const uint32_t* hi) {
+  if (isa::width_bytes(t) == 4) {
+    uint32_t* mem = mem_.get();
+    const size_t stride = stride_;
+    for (uint32_t i = 0; i < n; ++i)
+      if (active[i]) mem[size_t(addr[i] / 4) * stride + pe[i]] = lo[i];
+    return;
+  }
+  for (uint32_t i = 0; i < n; ++i)
+    if (active[i]) write_mem(pe[i], addr[i], t, lo[i] | (hi ? uint64_t(hi[i]) << 32 : 0));
+}
+
 void PeArrayCore::write_bytes(uint32_t pe, uint32_t addr, const uint8_t* data, size_t n) {
   if (uint64_t(addr) + n > mem_bytes_) check_address(pe, uint64_t(addr) + n - 1, 1);
   for (size_t k = 0; k < n; ++k) {

@@ -119,6 +119,14 @@ class PeArrayCore {
   void write_reg(uint32_t pe, unsigned r, isa::DataType t, uint64_t raw);
   uint64_t read_mem(uint32_t pe, uint32_t addr, isa::DataType t) const;   // checks range, alignment
   void write_mem(uint32_t pe, uint32_t addr, isa::DataType t, uint64_t raw);
+  // The router's accesses: for each active i, the memory of PE pe[i] at addr[i] (checked by the
+  // caller) is read into lo[i] (hi[i]: a 64-bit type's high word), or written from them, in PE
+  // order, so that the highest-numbered writer to a place is the one that stays. One tight loop
+  // of independent loads, where a call per message waited on each one's cache miss.
+  void gather_mem(const uint32_t* pe, const uint32_t* addr, const uint8_t* active, uint32_t n, isa::DataType t,
+                  uint32_t* lo, uint32_t* hi) const;
+  void scatter_mem(const uint32_t* pe, const uint32_t* addr, const uint8_t* active, uint32_t n, isa::DataType t,
+                   const uint32_t* lo, const uint32_t* hi);
   void write_bytes(uint32_t pe, uint32_t addr, const uint8_t* data, size_t n);
   void read_bytes(uint32_t pe, uint32_t addr, uint8_t* data, size_t n) const;
   // Aligned 32-bit words of one PE, for the front end's bulk loads and read-backs (checked).

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstring>
 #include <numeric>
 #include <random>
 
@@ -147,5 +148,63 @@ TEST(Router, PublishedBandwidthOfAFullPermutation) {
     RouterOpRecord r = router.execute(in, s, Fidelity::Analytic);
     double bw = double(r.payload_bits / 8) / (double(r.net.cycles) / m.clock_hz);
     EXPECT_NEAR(bw / gbps, 1.0, 0.02) << machine << ": " << bw;
+  }
+}
+
+// Every width through both directions: a send writes only its own bytes of the target's word
+// (the neighbours keep their fill), a fetch returns the value as a load of that type would
+// (sign- or zero-extended), against a host computation of the same bytes.
+TEST(Router, EveryTypeMovesExactlyItsOwnBytes) {
+  const MachineModel& m = model("mp1-1k");
+  std::mt19937 rng(77);
+  std::vector<uint32_t> dst(m.npe());
+  std::iota(dst.begin(), dst.end(), 0u);
+  std::shuffle(dst.begin(), dst.end(), rng);
+  using isa::DataType;
+  for (DataType t : {DataType::U8, DataType::I8, DataType::U16, DataType::I16, DataType::U32, DataType::F32, DataType::I64, DataType::F64}) {
+    PeArrayCore pe(m);
+    RouterCore router(pe, m.router);
+    const unsigned bytes = isa::width_bytes(t);
+    const uint32_t addr = 8 + bytes;  // not word-aligned for the narrow types
+    for (uint32_t w = 0; w < 8; ++w) std::fill(pe.mem_words(w), pe.mem_words(w) + pe.npe(), 0xabababab);
+    for (uint32_t i = 0; i < pe.npe(); ++i) {
+      pe.reg(1)[i] = dst[i];
+      pe.reg(2)[i] = 0x80000000u ^ (i * 2654435761u);
+      pe.reg(3)[i] = i * 40503u;
+      pe.enable()[i] = i % 5 != 0;
+    }
+    pe.recount_active();
+    isa::Instr send;
+    send.op = Opcode::RSEND; send.t = t; send.a = 1; send.b = 2; send.imm = addr;
+    uint32_t s[64] = {};
+    router.execute(send, s, Fidelity::Cycle);
+    std::vector<uint8_t> got(pe.npe(), 0);
+    for (uint32_t i = 0; i < pe.npe(); ++i) {
+      if (i % 5 == 0) continue;
+      const uint64_t sent = uint64_t(pe.reg(2)[i]) | (bytes == 8 ? uint64_t(pe.reg(3)[i]) << 32 : 0);
+      uint8_t want[16];
+      std::memset(want, 0xab, sizeof want);
+      for (unsigned b = 0; b < bytes; ++b) want[addr - 8 + b] = uint8_t(sent >> (8 * b));
+      uint8_t have[16];
+      for (uint32_t w = 0; w < 4; ++w) {
+        const uint32_t word = pe.mem_words(2 + w)[dst[i]];
+        std::memcpy(have + 4 * w, &word, 4);
+      }
+      ASSERT_EQ(std::memcmp(have, want, sizeof want), 0) << isa::type_name(t) << " PE " << i;
+      got[dst[i]] = 1;
+    }
+    // Fetch it back from the same place: the sender's value, extended as its type says.
+    isa::Instr fetch;
+    fetch.op = Opcode::RFETCH; fetch.t = t; fetch.a = 4; fetch.b = 1; fetch.imm = addr;
+    router.execute(fetch, s, Fidelity::Cycle);
+    for (uint32_t i = 0; i < pe.npe(); ++i) {
+      if (i % 5 == 0) continue;
+      const uint64_t sent = uint64_t(pe.reg(2)[i]) | (bytes == 8 ? uint64_t(pe.reg(3)[i]) << 32 : 0);
+      uint64_t want = bytes == 8 ? sent : bytes == 4 ? uint32_t(sent) : bytes == 2 ? uint16_t(sent) : uint8_t(sent);
+      if (t == DataType::I8) want = uint32_t(int32_t(int8_t(sent)));
+      if (t == DataType::I16) want = uint32_t(int32_t(int16_t(sent)));
+      const uint64_t have = uint64_t(pe.reg(4)[i]) | (bytes == 8 ? uint64_t(pe.reg(5)[i]) << 32 : 0);
+      ASSERT_EQ(have, want) << isa::type_name(t) << " PE " << i;
+    }
   }
 }
