@@ -493,6 +493,18 @@ void k_ldx32(const PeOp& o, uint32_t b, uint32_t n) {
     return mem[size_t(a / 4) * stride + i];
   });
 }
+// The same with the word's index in 32 bits, where PE memory has under 2^31 words: the host
+// then gathers eight lanes at a time, not four.
+void k_ldx32_small(const PeOp& o, uint32_t b, uint32_t n) {
+  const uint32_t* idx = o.b0 + b;
+  const uint8_t* en = o.en + b;
+  const uint32_t* mem = o.mem + b;
+  const uint32_t base = uint32_t(o.x), stride = o.u;
+  masked_write(o.d0 + b, en, n, [&](uint32_t i) {
+    uint32_t a = en[i] ? idx[i] + base : 0;
+    return mem[int32_t((a / 4) * stride + i)];
+  });
+}
 void k_ldx(const PeOp& o, uint32_t b, uint32_t n) {
   const uint32_t* idx = o.b0 + b;
   const uint8_t* en = o.en + b;
@@ -853,7 +865,8 @@ PeOp PeArrayCore::decode(const Instr& in, const uint32_t* s) {
       if (info.format == Format::P_LDX) {
         o.d0 = reg(in.a);
         if (bytes == 8) { o.d1 = reg(in.a + 1); o.run = &k_ldx64; }
-        else o.run = bytes == 4 ? &k_ldx32 : &k_ldx;
+        else if (bytes == 4) o.run = uint64_t(mem_bytes_ / 4) * stride_ < (uint64_t(1) << 31) ? &k_ldx32_small : &k_ldx32;
+        else o.run = &k_ldx;
       } else {
         o.a0 = reg(in.a);
         if (bytes == 8) o.a1 = reg(in.a + 1);
