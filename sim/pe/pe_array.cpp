@@ -46,11 +46,11 @@ T* zeroed(size_t n, const char* what, const MachineModel& m) {
   // calloc: PE memory of a 16K machine is 1 GB of host memory that a program mostly never
   // touches; the OS hands out zero pages only where it does.
   void* p = std::calloc(n, sizeof(T));
-  if (p) advise_huge_pages(p, n * sizeof(T));
   if (!p)
     throw UserError("the host cannot hold the " + std::string(what) + " of " + m.name + ": " +
                     std::to_string(n * sizeof(T) >> 20) + " MB for " + std::to_string(m.npe()) + " PEs (pe.memory_bytes = " +
                     std::to_string(m.pe.memory_bytes) + ", pe.registers = " + std::to_string(m.pe.registers) + ")");
+  advise_huge_pages(p, n * sizeof(T));
   return static_cast<T*>(p);
 }
 
@@ -251,10 +251,8 @@ void PeArrayCore::write_mem(uint32_t pe, uint32_t addr, DataType t, uint64_t raw
 void PeArrayCore::gather_mem(const uint32_t* pe, const uint32_t* addr, const uint8_t* active, uint32_t n, DataType t,
                              uint32_t* lo, uint32_t* hi) const {
   if (isa::width_bytes(t) == 4) {
-    const uint32_t* mem = mem_.get();
-    const size_t stride = stride_;
     for (uint32_t i = 0; i < n; ++i)
-      if (active[i]) lo[i] = mem[size_t(addr[i] / 4) * stride + pe[i]];
+      if (active[i]) lo[i] = mem_words(addr[i] / 4)[pe[i]];
     return;
   }
   for (uint32_t i = 0; i < n; ++i) {
@@ -268,10 +266,8 @@ void PeArrayCore::gather_mem(const uint32_t* pe, const uint32_t* addr, const uin
 void PeArrayCore::scatter_mem(const uint32_t* pe, const uint32_t* addr, const uint8_t* active, uint32_t n, DataType t,
                               const uint32_t* lo, const uint32_t* hi) {
   if (isa::width_bytes(t) == 4) {
-    uint32_t* mem = mem_.get();
-    const size_t stride = stride_;
     for (uint32_t i = 0; i < n; ++i)
-      if (active[i]) mem[size_t(addr[i] / 4) * stride + pe[i]] = lo[i];
+      if (active[i]) mem_words(addr[i] / 4)[pe[i]] = lo[i];
     return;
   }
   for (uint32_t i = 0; i < n; ++i)
@@ -482,6 +478,9 @@ void k_st_lane(const PeOp& o, uint32_t b, uint32_t n) {
 }
 
 // Indirect: b0 the per-PE index, x the singular base, mem the PE memory (stride u words apart).
+// Index is the word index's type: int32_t where PE memory has under 2^31 words, so that the host
+// gathers eight lanes at a time, not four with 64-bit index shuffles; size_t otherwise.
+template <class Index>
 void k_ldx32(const PeOp& o, uint32_t b, uint32_t n) {
   const uint32_t* idx = o.b0 + b;
   const uint8_t* en = o.en + b;
@@ -490,19 +489,7 @@ void k_ldx32(const PeOp& o, uint32_t b, uint32_t n) {
   // Disabled PEs may hold any index; read a safe word for them and discard it.
   masked_write(o.d0 + b, en, n, [&](uint32_t i) {
     uint32_t a = en[i] ? idx[i] + base : 0;
-    return mem[size_t(a / 4) * stride + i];
-  });
-}
-// The same with the word's index in 32 bits, where PE memory has under 2^31 words: the host
-// then gathers eight lanes at a time, not four.
-void k_ldx32_small(const PeOp& o, uint32_t b, uint32_t n) {
-  const uint32_t* idx = o.b0 + b;
-  const uint8_t* en = o.en + b;
-  const uint32_t* mem = o.mem + b;
-  const uint32_t base = uint32_t(o.x), stride = o.u;
-  masked_write(o.d0 + b, en, n, [&](uint32_t i) {
-    uint32_t a = en[i] ? idx[i] + base : 0;
-    return mem[int32_t((a / 4) * stride + i)];
+    return mem[Index(a / 4) * Index(stride) + Index(i)];
   });
 }
 void k_ldx(const PeOp& o, uint32_t b, uint32_t n) {
@@ -865,7 +852,7 @@ PeOp PeArrayCore::decode(const Instr& in, const uint32_t* s) {
       if (info.format == Format::P_LDX) {
         o.d0 = reg(in.a);
         if (bytes == 8) { o.d1 = reg(in.a + 1); o.run = &k_ldx64; }
-        else if (bytes == 4) o.run = uint64_t(mem_bytes_ / 4) * stride_ < (uint64_t(1) << 31) ? &k_ldx32_small : &k_ldx32;
+        else if (bytes == 4) o.run = uint64_t(mem_bytes_ / 4) * stride_ < (uint64_t(1) << 31) ? &k_ldx32<int32_t> : &k_ldx32<size_t>;
         else o.run = &k_ldx;
       } else {
         o.a0 = reg(in.a);

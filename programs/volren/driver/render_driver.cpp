@@ -31,14 +31,22 @@ constexpr int kDensityRamp = 0, kGradientRamp = 4;  // where each ramp starts in
 uint32_t f32_bits(float f) { uint32_t u; std::memcpy(&u, &f, 4); return u; }
 float bits_f32(uint32_t u) { float f; std::memcpy(&f, &u, 4); return f; }
 
-// The configuration line that replaces render.mpl's first line (one line: source positions
-// below it stay those of the file).
 // Multipass: the box every intermediate grid fits in, and each PE's part of it.
 struct MultipassBox {
   Box3 box{{0, 0, 0}, {1, 1, 1}};
   int bj = 1, bi = 1, bk = 1;
+  // Each PE's part of the box under a layout.
+  MultipassBox split_over(const Layout& L) const {
+    MultipassBox mb = *this;
+    mb.bj = (box.size[0] + L.px - 1) / L.px;
+    mb.bi = (box.size[1] + L.py - 1) / L.py;
+    mb.bk = (box.size[2] + L.pz - 1) / L.pz;
+    return mb;
+  }
 };
 
+// The configuration line that replaces render.mpl's first line (one line: source positions
+// below it stay those of the file).
 std::string configuration(const ViewSpec& spec, const Layout& L, const RenderRequest& req, SampleType data,
                           const MultipassBox& mb, const EdgeRing& ring = {}) {
   std::ostringstream o;
@@ -141,6 +149,14 @@ std::vector<QuantisedStep> padded_steps(const LatticePermutation& perm, ShearSeq
   return steps;
 }
 
+// A sample of `bytes` (1, 2 or 4) at byte address addr into its lanes of the PE memory word
+// that holds it (PE memory's word-interleaved layout).
+inline void put_lanes(uint32_t& word, uint32_t addr, uint32_t bytes, uint32_t sample) {
+  if (bytes == 4) { word = sample; return; }
+  const uint32_t shift = (addr % 4) * 8, mask = (bytes == 1 ? 0xffu : 0xffffu) << shift;
+  word = (word & ~mask) | ((sample << shift) & mask);
+}
+
 void load_inputs(Loader& ld, Session& s, const Layout& L, const Volume& v, bool with_density, const ViewTransform& view,
                  const std::vector<QuantisedStep>& steps, const RenderOptions& opt, const Shading& shading) {
   PeArrayCore& pe = s.pe();
@@ -174,18 +190,16 @@ void load_inputs(Loader& ld, Session& s, const Layout& L, const Volume& v, bool 
   const bool wide = v.type != SampleType::U8;
   const uint32_t bytes = wide ? 2 : 1;
   const uint32_t base = ld.pe(wide ? "dens16" : "dens8");
-  const uint32_t lane_mask = wide ? 0xffffu : 0xffu;
   // Only PPS reads the density: when the front end loads the shading, it stays unwritten.
   for (int z = 0; with_density && z < dz; ++z)
     for (int y = 0; y < dy; ++y)
       for (int x = 0; x < dx; ++x) {
-        // Each sample goes into its byte lanes of PE memory's word-interleaved layout.
-        uint32_t addr = base + uint32_t((z * dy + y) * dx + x) * bytes, shift = (addr % 4) * 8;
+        const uint32_t addr = base + uint32_t((z * dy + y) * dx + x) * bytes;
         uint32_t* w = s.pe().mem_words(addr / 4);
         for (uint32_t p = 0; p < n; ++p) {
           int gx = sub_s[p] * L.j - L.ovl - 1 + x, gy = sub_r[p] * L.i - L.ovl - 1 + y, gz = sub_t[p] * L.k - L.ovl - 1 + z;
           uint32_t sample = uint32_t(v.at_or_zero(gx, gy, gz));
-          w[p] = (w[p] & ~(lane_mask << shift)) | (sample << shift);
+          put_lanes(w[p], addr, bytes, sample);
         }
       }
 
@@ -275,14 +289,8 @@ void load_shaded(Loader& ld, Session& s, const Layout& L, const ShadedVolume& sv
         for (uint32_t p = 0; p < n; ++p) {
           int gx = sub_s[p] * L.j - L.ovl + x, gy = sub_r[p] * L.i - L.ovl + y, gz = sub_t[p] * L.k - L.ovl + z;
           float a = sv.alpha.at_or_zero(gx, gy, gz), v = sv.intensity.at_or_zero(gx, gy, gz);
-          if (fixed) {  // a byte lane of PE memory's word-interleaved layout
-            const uint32_t sa = (addr_a % 4) * 8, si = (addr_i % 4) * 8;
-            wa[p] = (wa[p] & ~(0xffu << sa)) | (uint32_t(uint8_t(a)) << sa);
-            wi[p] = (wi[p] & ~(0xffu << si)) | (uint32_t(uint8_t(v)) << si);
-          } else {
-            wa[p] = f32_bits(a);
-            wi[p] = f32_bits(v);
-          }
+          put_lanes(wa[p], addr_a, bytes, fixed ? uint32_t(uint8_t(a)) : f32_bits(a));
+          put_lanes(wi[p], addr_i, bytes, fixed ? uint32_t(uint8_t(v)) : f32_bits(v));
         }
       }
 }
@@ -504,9 +512,10 @@ struct RenderSetup {
   int box[3];
 };
 
-isa::Program compile_for(const RenderSetup& rs, const Fitted& f) {
-  return compile_renderer(rs.model, configuration(rs.spec, f.L, rs.req, rs.data, f.mb, f.ring), rs.req.optimised);
+isa::Program compile_for(const RenderSetup& rs, const Fitted& f, const Layout& L) {
+  return compile_renderer(rs.model, configuration(rs.spec, L, rs.req, rs.data, f.mb, f.ring), rs.req.optimised);
 }
+isa::Program compile_for(const RenderSetup& rs, const Fitted& f) { return compile_for(rs, f, f.L); }
 
 // The multipass filter's grids: the box of the golden model's (opacity and intensity share
 // their support: both are 0 outside the volume, and the density ramp makes opacity 0 where
@@ -519,10 +528,7 @@ MultipassBox multipass_box(const RenderSetup& rs, const Layout& L, const Shading
     probe = sv.intensity;  // the larger support of the two channels
   }
   warp_multipass_with_box(probe, rs.view, Arithmetic::Float32, rs.opt.multipass, &mb.box);
-  mb.bj = (mb.box.size[0] + L.px - 1) / L.px;
-  mb.bi = (mb.box.size[1] + L.py - 1) / L.py;
-  mb.bk = (mb.box.size[2] + L.pz - 1) / L.pz;
-  return mb;
+  return mb.split_over(L);
 }
 
 // The guaranteed overlap bounds every view of the sequence; this view's exact footprint,
@@ -530,9 +536,8 @@ MultipassBox multipass_box(const RenderSetup& rs, const Layout& L, const Shading
 // voxel, so first see whether the least overlap it can give (1/1) would fit at all.
 void try_measured_overlap(const RenderSetup& rs, Fitted& f) {
   const RenderRequest& req = rs.req;
-  Fitted least = f;
-  least.L = make_layout(rs.model, rs.box, req.shorter_axis, req.mapping, 1, 1);
-  if (compile_for(rs, least).pe_data.size() > rs.model.pe.memory_bytes) return;
+  const Layout least = make_layout(rs.model, rs.box, req.shorter_axis, req.mapping, 1, 1);
+  if (compile_for(rs, f, least).pe_data.size() > rs.model.pe.memory_bytes) return;
   Overlap exact = measure_trilinear_overlap(rs.view, rs.d, rs.opt.arithmetic);
   int mo_l = 1, mo_h = 1;
   for (int a = 0; a < 3; ++a) { mo_l = std::max(mo_l, exact.below[a]); mo_h = std::max(mo_h, exact.above[a]); }
@@ -547,17 +552,15 @@ void try_measured_overlap(const RenderSetup& rs, Fitted& f) {
 
 // A program too large for the machine's PEs: the refusal, with the machines of the catalogue
 // whose PEs would hold it.
-[[noreturn]] void refuse_memory(const RenderRequest& req, const MachineModel& model, const RenderSetup& rs, const Fitted& f) {
+[[noreturn]] void refuse_memory(const RenderSetup& rs, const Fitted& f) {
+  const RenderRequest& req = rs.req;
+  const MachineModel& model = rs.model;
   std::string fits;
   for (const std::string& other : catalogue_models()) {
     try {
       MachineModel m2 = load_machine_model(other);
       Layout L2 = make_layout(m2, rs.box, req.shorter_axis, ClusterMapping::Linear, f.ovl, f.ovh);
-      MultipassBox mb2 = f.mb;
-      mb2.bj = (f.mb.box.size[0] + L2.px - 1) / L2.px;
-      mb2.bi = (f.mb.box.size[1] + L2.py - 1) / L2.py;
-      mb2.bk = (f.mb.box.size[2] + L2.pz - 1) / L2.pz;
-      isa::Program p2 = compile_renderer(m2, configuration(rs.spec, L2, req, rs.data, mb2), req.optimised);
+      isa::Program p2 = compile_renderer(m2, configuration(rs.spec, L2, req, rs.data, f.mb.split_over(L2)), req.optimised);
       if (p2.pe_data.size() <= m2.pe.memory_bytes) fits += std::string(fits.empty() ? "" : ", ") + other;
     } catch (const UserError&) {
     }
@@ -695,7 +698,7 @@ RenderOutcome render_on_machine(const RenderRequest& req) {
   }
   f.prog = compile_for(rs, f);
   if (f.prog.pe_data.size() > model.pe.memory_bytes && req.filter == Filter::Foh) try_measured_overlap(rs, f);
-  if (f.prog.pe_data.size() > model.pe.memory_bytes) refuse_memory(req, model, rs, f);
+  if (f.prog.pe_data.size() > model.pe.memory_bytes) refuse_memory(rs, f);
   check_host_memory(render_host_bytes(model, f.prog, shape.dims, spec.screen_dims), "rendering " + req.volume + " on " + model.name);
   const Volume& volume = source.samples();
   if (req.filter == Filter::Foh && req.edge_ring) add_edge_ring(rs, volume, f);
